@@ -1,6 +1,15 @@
-# The HTTP-agnostic API layer: request parsing and validation into plain structs, routing, the
-# error shape, static files. The listener (server/) feeds it plain Requests.
-find_package(spdlog REQUIRED)
-add_library(somaplan_api STATIC src/api.cc src/http.cc src/job_request.cc src/static_files.cc)
+# The API's language, below the daemon and above the planner and the store: request parsing and
+# validation into plain structs (JobSpec), the route table, JSON views of records, query
+# parameters, the error shape, static files, content digests. It knows no sockets and no engine;
+# server/ calls down into it.
+
+# SHA-256 on its own: the daemon keys shapes and requests with it, and somaplan-client verifies
+# the programs it streams with the same code.
+add_library(somaplan_sha256 STATIC src/sha256.cc)
+target_include_directories(somaplan_sha256 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+add_library(somaplan_api STATIC src/http.cc src/job_request.cc src/job_spec.cc src/query.cc
+                                src/routes.cc src/static_files.cc src/views.cc)
 target_include_directories(somaplan_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(somaplan_api PUBLIC somaplan_engine spdlog::spdlog)
+target_link_libraries(somaplan_api PUBLIC somaplan_sha256 somaplan_planner somaplan_storage
+                                          nlohmann_json::nlohmann_json)

@@ -18,13 +18,13 @@
 #include <string>
 #include <vector>
 
-#include "../planner/src/ordering.h"
-#include "../planner/src/regrasp.h"
+#include "../planner/src/assemble/ordering.h"
+#include "../planner/src/assemble/regrasp.h"
 #include "bench_figures.h"
 #include "ratio_reporter.h"
-#include "somaplan/assembly.h"
-#include "somaplan/library.h"
-#include "somaplan/solver.h"
+#include "somaplan/assemble/assembly.h"
+#include "somaplan/input/library.h"
+#include "somaplan/solve/solver.h"
 
 namespace somaplan {
 namespace {

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "somaplan/library.h"
+#include "somaplan/input/library.h"
 
 namespace somaplan::bench {
 

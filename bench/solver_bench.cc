@@ -16,8 +16,8 @@
 
 #include "bench_figures.h"
 #include "ratio_reporter.h"
-#include "somaplan/library.h"
-#include "somaplan/solver.h"
+#include "somaplan/input/library.h"
+#include "somaplan/solve/solver.h"
 
 namespace somaplan {
 namespace {

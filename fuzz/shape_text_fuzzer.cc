@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "somaplan/errors.h"
-#include "somaplan/io.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/input/io.h"
 
 using namespace somaplan;
 

@@ -1,6 +1,8 @@
-# The planning library: geometry, input, solver, assembly planner, plan checker, VAL II.
-# Sources are globbed so that each unit is one .cc beside its header in include/somaplan.
-file(GLOB SOMAPLAN_PLANNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+# The planning library, one folder per stage of the source's pipeline (docs/architecture.md):
+# core, geometry, input, plan, solve, assemble, check, val2. Each stage's public headers are
+# include/somaplan/<stage>/, its sources and private headers src/<stage>/. Sources are globbed
+# so that each unit is one .cc beside its header.
+file(GLOB SOMAPLAN_PLANNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cc)
 add_library(somaplan_planner STATIC ${SOMAPLAN_PLANNER_SOURCES})
 target_include_directories(somaplan_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     return std::string(host) + ":" + std::to_string(getpid());
   }();
   server::Engine engine(*store, config.engine);
-  api::Api api(engine, config.api);
+  server::RequestHandler api(engine, config.api);
   server::HttpListener listener(api, config.listener);
 
   boost::asio::io_context signals_ctx;

@@ -3,6 +3,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# tests/support: what every suite shares (process.h: the one way a test starts a process).
+include_directories(${CMAKE_CURRENT_SOURCE_DIR}/support)
+
 file(GLOB SOMAPLAN_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${SOMAPLAN_TEST_DIRS})
   if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)

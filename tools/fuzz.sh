@@ -19,12 +19,12 @@ targets=${*:-"shape_text json"}
 
 mkdir -p "$build/crashes"
 # The readers and what they use: nothing else of the planner is linked.
-sources="geometry parts io library library_data"
+sources="geometry/geometry geometry/parts input/io input/library input/library_data"
 flags="-std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
        -I$root/planner/include -I$root/planner/src"
 objs=""
 for s in $sources; do
-  o="$build/$s.o"
+  o="$build/$(echo "$s" | tr / _).o"
   if [ ! -f "$o" ] || [ "$root/planner/src/$s.cc" -nt "$o" ] || \
      [ -n "$(find "$root/planner/include/somaplan" "$root/planner/src" -name '*.h' -newer "$o")" ]; then
     # -fsanitize=fuzzer-no-link: instrumented, but main() comes from the fuzzer target's link.

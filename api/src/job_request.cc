@@ -2,10 +2,10 @@
 
 #include <set>
 
-#include "somaplan/errors.h"
-#include "somaplan/io.h"
-#include "somaplan/library.h"
-#include "somaplan/plan_json.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/input/io.h"
+#include "somaplan/input/library.h"
+#include "somaplan/plan/plan_json.h"
 
 namespace somaplan::api {
 namespace {
@@ -66,7 +66,7 @@ int64_t integer_in(const json& j, const std::string& where, int64_t lo, int64_t 
   return j.get<int64_t>();
 }
 
-void apply_options(const json& o, server::JobSpec& spec) {
+void apply_options(const json& o, api::JobSpec& spec) {
   if (!o.is_object())
     fail("wrong_type", "options", std::string("expected an object, got ") + o.type_name());
   expect_only(o, "options",
@@ -116,7 +116,7 @@ void check_json_depth(std::string_view text, int max_depth) {
   }
 }
 
-server::JobSpec parse_job_request(std::string_view body) {
+api::JobSpec parse_job_request(std::string_view body) {
   check_json_depth(body);
   // parse_json_text: size limit, syntax errors as "line L, column C", duplicate keys refused.
   const json j = json::parse(parse_json_text(body).dump());
@@ -125,7 +125,7 @@ server::JobSpec parse_job_request(std::string_view body) {
   expect_only(j, "",
               {"shape", "shape_text", "figure", "name", "parts", "layout", "robot", "options"});
 
-  server::JobSpec spec;
+  api::JobSpec spec;
   const int given =
       int(j.contains("shape")) + int(j.contains("shape_text")) + int(j.contains("figure"));
   if (given != 1)

@@ -4,12 +4,12 @@
 #include <exception>
 
 #include "link/module.h"
-#include "somaplan/check.h"
-#include "somaplan/errors.h"
-#include "somaplan/io.h"
+#include "somaplan/check/check.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/input/io.h"
 
-#if __has_include("somaplan/val2_parse.h")
-#include "somaplan/val2_parse.h"
+#if __has_include("somaplan/val2/val2_parse.h")
+#include "somaplan/val2/val2_parse.h"
 #define SOMAPLAN_SIM_HAS_VAL2_PARSE 1
 #endif
 

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "adept_sim/store.h"
-#include "somaplan/plan.h"
-#include "somaplan/robot.h"
+#include "somaplan/plan/plan.h"
+#include "somaplan/geometry/robot.h"
 
 namespace somaplan::adept_sim {
 

@@ -19,12 +19,12 @@
 #include "adept_sim/session.h"
 #include "adept_sim/store.h"
 #include "link/module.h"
-#include "somaplan/errors.h"
-#include "somaplan/io.h"
-#include "somaplan/library.h"
-#include "somaplan/options.h"
-#include "somaplan/plan_json.h"
-#include "somaplan/robot.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/input/io.h"
+#include "somaplan/input/library.h"
+#include "somaplan/core/options.h"
+#include "somaplan/plan/plan_json.h"
+#include "somaplan/geometry/robot.h"
 
 namespace {
 

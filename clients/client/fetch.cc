@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "somaplan/server/sha256.h"
+#include "somaplan/api/sha256.h"
 
 namespace somaplan::client {
 
@@ -191,7 +191,7 @@ Fetched fetch_val2(const FetchRequest& req, const std::function<void(const std::
   HttpResponse r = http_request(req.server, "GET", target, req.token);
   if (r.status != 200) throw FetchError("GET " + target + " failed: " + describe_error(r));
   out.text = r.body;
-  out.sha256 = server::sha256_hex(r.body);  // the daemon's own SHA-256, shared
+  out.sha256 = api::sha256_hex(r.body);  // the daemon's own SHA-256, shared
   std::optional<Digest> d = response_digest(r);
   if (!d) {
     if (req.require_digest)

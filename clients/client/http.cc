@@ -7,7 +7,7 @@
 #include <boost/beast/version.hpp>
 #include <cctype>
 
-#include "somaplan/errors.h"
+#include "somaplan/core/errors.h"
 
 namespace somaplan::client {
 

@@ -17,8 +17,8 @@
 #include "link/serial.h"
 #include "link/tcp.h"
 #include "link/terminal.h"
-#include "somaplan/errors.h"
-#include "somaplan/options.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/core/options.h"
 
 namespace {
 

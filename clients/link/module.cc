@@ -5,7 +5,7 @@
 #include <set>
 
 #include "link/dialogue.h"
-#include "somaplan/errors.h"
+#include "somaplan/core/errors.h"
 
 namespace somaplan::link {
 

@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "somaplan/errors.h"
+#include "somaplan/core/errors.h"
 
 namespace somaplan::link {
 

@@ -11,7 +11,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "somaplan/errors.h"
+#include "somaplan/core/errors.h"
 
 namespace somaplan::link {
 

@@ -8,9 +8,9 @@
 
 #include "commands.h"
 #include "problem_args.h"
-#include "somaplan/errors.h"
-#include "somaplan/plan_json.h"
-#include "somaplan/robot.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/plan/plan_json.h"
+#include "somaplan/geometry/robot.h"
 
 namespace somaplan::cli {
 

@@ -5,7 +5,7 @@
 
 #include "assembly_args.h"
 #include "commands.h"
-#include "somaplan/assembly.h"
+#include "somaplan/assemble/assembly.h"
 
 namespace somaplan::cli {
 

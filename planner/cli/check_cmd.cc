@@ -11,9 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "somaplan/check.h"
-#include "somaplan/errors.h"
-#include "somaplan/plan_json.h"
+#include "somaplan/check/check.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/plan/plan_json.h"
 
 namespace {
 

@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "somaplan/errors.h"
-#include "somaplan/io.h"
-#include "somaplan/library.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/input/io.h"
+#include "somaplan/input/library.h"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "commands.h"
-#include "somaplan/errors.h"
+#include "somaplan/core/errors.h"
 
 namespace {
 

@@ -5,11 +5,11 @@
 
 #include "assembly_args.h"
 #include "commands.h"
-#include "somaplan/assembly.h"
-#include "somaplan/check.h"
-#include "somaplan/options.h"
-#include "somaplan/plan_json.h"
-#include "somaplan/val2.h"
+#include "somaplan/assemble/assembly.h"
+#include "somaplan/check/check.h"
+#include "somaplan/core/options.h"
+#include "somaplan/plan/plan_json.h"
+#include "somaplan/val2/val2.h"
 
 namespace somaplan::cli {
 

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "somaplan/errors.h"
-#include "somaplan/io.h"
-#include "somaplan/library.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/input/io.h"
+#include "somaplan/input/library.h"
 
 namespace somaplan::cli {
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "commands.h"
-#include "somaplan/parts.h"
+#include "somaplan/geometry/parts.h"
 
 namespace somaplan::cli {
 

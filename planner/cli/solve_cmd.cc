@@ -12,10 +12,10 @@
 
 #include "commands.h"
 #include "problem_args.h"
-#include "somaplan/errors.h"
-#include "somaplan/io.h"
-#include "somaplan/options.h"
-#include "somaplan/solver.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/input/io.h"
+#include "somaplan/core/options.h"
+#include "somaplan/solve/solver.h"
 
 namespace somaplan::cli {
 

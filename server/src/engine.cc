@@ -5,14 +5,19 @@
 #include <chrono>
 #include <random>
 
-#include "somaplan/check.h"
-#include "somaplan/errors.h"
-#include "somaplan/io.h"
-#include "somaplan/plan_json.h"
-#include "somaplan/plan_transform.h"
-#include "somaplan/server/sha256.h"
+#include "somaplan/check/check.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/input/io.h"
+#include "somaplan/plan/plan_json.h"
+#include "somaplan/assemble/plan_transform.h"
+#include "somaplan/api/sha256.h"
 
 namespace somaplan::server {
+
+using api::job_keys;
+using api::sha256_hex;
+using api::spec_from_json;
+using api::spec_to_json;
 
 using nlohmann::json;
 using storage::JobRecord;

@@ -45,7 +45,7 @@ api::Request to_request(const http::request<http::string_body>& msg, const std::
 // One connection: read a request, answer, repeat while kept alive.
 class Session : public std::enable_shared_from_this<Session> {
  public:
-  Session(tcp::socket socket, api::Api& api, const ListenerConfig& config)
+  Session(tcp::socket socket, RequestHandler& api, const ListenerConfig& config)
       : stream_(std::move(socket)), api_(api), config_(config) {
     beast::error_code ec;
     const auto ep = stream_.socket().remote_endpoint(ec);
@@ -158,7 +158,7 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   beast::tcp_stream stream_;
-  api::Api& api_;
+  RequestHandler& api_;
   const ListenerConfig& config_;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
@@ -170,14 +170,14 @@ class Session : public std::enable_shared_from_this<Session> {
 }  // namespace
 
 struct HttpListener::Impl {
-  api::Api& api;
+  RequestHandler& api;
   ListenerConfig config;
   asio::io_context ioc;
   tcp::acceptor acceptor{ioc};
   std::vector<std::thread> threads;
   std::optional<asio::executor_work_guard<asio::io_context::executor_type>> work;
 
-  Impl(api::Api& a, ListenerConfig c)
+  Impl(RequestHandler& a, ListenerConfig c)
       : api(a), config(std::move(c)), ioc(std::max(1, config.io_threads)) {}
 
   void accept() {
@@ -193,7 +193,7 @@ struct HttpListener::Impl {
   }
 };
 
-HttpListener::HttpListener(api::Api& api, ListenerConfig config)
+HttpListener::HttpListener(RequestHandler& api, ListenerConfig config)
     : impl_(std::make_unique<Impl>(api, std::move(config))) {}
 
 HttpListener::~HttpListener() {

@@ -7,10 +7,10 @@
 #include <algorithm>
 #include <numeric>
 
-#include "ordering.h"
-#include "regrasp.h"
-#include "somaplan/library.h"
-#include "somaplan/solver.h"
+#include "assemble/ordering.h"
+#include "assemble/regrasp.h"
+#include "somaplan/input/library.h"
+#include "somaplan/solve/solver.h"
 
 namespace somaplan::detail {
 namespace {

@@ -1,8 +1,8 @@
 // The census of the 3x3x3 cube against RULES.md 8's reference figures.
 #include <gtest/gtest.h>
 
-#include "somaplan/assembly.h"
-#include "somaplan/library.h"
+#include "somaplan/assemble/assembly.h"
+#include "somaplan/input/library.h"
 
 namespace somaplan {
 namespace {

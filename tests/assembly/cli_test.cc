@@ -1,27 +1,21 @@
 // The plan and census subcommands, run as the real binary.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <fstream>
-#include <memory>
 #include <string>
-
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
-#include "somaplan/check.h"
-#include "somaplan/plan_json.h"
+#include "process.h"
+
+#include "somaplan/check/check.h"
+#include "somaplan/plan/plan_json.h"
 
 namespace somaplan {
 namespace {
 
-// ctest runs cases in parallel processes: one stderr file per process.
-std::string err_path() {
-  return "/tmp/somaplan_asm_cli_err." + std::to_string(getpid());
-}
+// The last run's stderr, for failure messages.
+std::string g_last_stderr;
 
 struct CliRun {
   int status = -1;
@@ -29,21 +23,13 @@ struct CliRun {
 };
 
 CliRun run(const std::string& args) {
-  std::string cmd = std::string(SOMAPLAN_BIN_DIR) + "/somaplan " + args + " 2>" + err_path();
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  const testing::Result res = testing::run(testing::command("somaplan", args));
+  g_last_stderr = res.err;
+  return {res.status, res.out};
 }
 
 std::string last_stderr() {
-  std::ifstream in(err_path());
-  return std::string(std::istreambuf_iterator<char>(in), {});
+  return g_last_stderr;
 }
 
 TEST(Cli, PlanJsonIsACheckedPlan) {

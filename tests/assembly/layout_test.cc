@@ -3,9 +3,9 @@
 
 #include <algorithm>
 
-#include "somaplan/errors.h"
-#include "somaplan/library.h"
-#include "somaplan/robot.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/input/library.h"
+#include "somaplan/geometry/robot.h"
 
 namespace somaplan {
 namespace {

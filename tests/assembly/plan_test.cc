@@ -4,10 +4,10 @@
 
 #include <thread>
 
-#include "somaplan/assembly.h"
-#include "somaplan/check.h"
-#include "somaplan/errors.h"
-#include "somaplan/library.h"
+#include "somaplan/assemble/assembly.h"
+#include "somaplan/check/check.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/input/library.h"
 
 namespace somaplan {
 namespace {

@@ -3,12 +3,12 @@
 
 #include <algorithm>
 
-#include "ordering.h"
-#include "pads.h"
-#include "regrasp.h"
-#include "somaplan/assembly.h"
-#include "somaplan/library.h"
-#include "somaplan/solver.h"
+#include "assemble/ordering.h"
+#include "assemble/pads.h"
+#include "assemble/regrasp.h"
+#include "somaplan/assemble/assembly.h"
+#include "somaplan/input/library.h"
+#include "somaplan/solve/solver.h"
 
 namespace somaplan::detail {
 namespace {

@@ -1,13 +1,12 @@
 // `somaplan check`, run as the real binary on plan files written to a temporary directory.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <fstream>
 #include <string>
 
 #include "plans.h"
-#include "somaplan/plan_json.h"
+#include "process.h"
+#include "somaplan/plan/plan_json.h"
 
 namespace somaplan {
 namespace {
@@ -18,20 +17,15 @@ struct CliRun {
 };
 
 CliRun run(const std::string& args) {
-  const std::string cmd = std::string(SOMAPLAN_BIN_DIR) + "/somaplan check " + args + " 2>&1";
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
-  const int st = pclose(pipe);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  testing::SpawnOptions both;
+  both.merge_stderr = true;
+  const testing::Result res =
+      testing::run(testing::command("somaplan", "check " + args), std::chrono::seconds(30), both);
+  return {res.status, res.out};
 }
 
 std::string write_file(const std::string& name, const std::string& text) {
-  const std::string path = testing::TempDir() + "/" + name;
+  const std::string path = ::testing::TempDir() + "/" + name;
   std::ofstream(path) << text;
   return path;
 }
@@ -86,7 +80,7 @@ TEST(CheckCli, MalformedPlanIsAnInputError) {
   r = run(write_file("syntax.json", "{\"format\": "));
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("syntax.json"), std::string::npos) << r.out;
-  r = run(testing::TempDir() + "/no-such-plan.json");
+  r = run(::testing::TempDir() + "/no-such-plan.json");
   EXPECT_EQ(r.status, 2) << r.out;
   r = run("");
   EXPECT_EQ(r.status, 2) << r.out;

@@ -1,15 +1,15 @@
 // The checker's own geometry and the rules no whole plan reaches on its own (check.cc explains
 // why 4.1 path and the put grasp's top layer are implied by earlier rules), called directly.
-#include "check_rules.h"
+#include "check/check_rules.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <set>
 
-#include "somaplan/geometry.h"
-#include "somaplan/parts.h"
-#include "somaplan/robot.h"
+#include "somaplan/geometry/geometry.h"
+#include "somaplan/geometry/parts.h"
+#include "somaplan/geometry/robot.h"
 
 namespace somaplan::check {
 namespace {

@@ -1,6 +1,6 @@
 // check_plan accepts the hand-built plans of plans.h and refuses each one-rule mutation of them
 // with the rule id and step that names what was broken.
-#include "somaplan/check.h"
+#include "somaplan/check/check.h"
 
 #include <gtest/gtest.h>
 

@@ -1,13 +1,13 @@
 // The plan's JSON form: round trips, and one malformed document per kind of defect with the
 // JSON path the error must name.
-#include "somaplan/plan_json.h"
+#include "somaplan/plan/plan_json.h"
 
 #include <gtest/gtest.h>
 
 #include <functional>
 
 #include "plans.h"
-#include "somaplan/errors.h"
+#include "somaplan/core/errors.h"
 
 namespace somaplan {
 namespace {

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "somaplan/plan.h"
+#include "somaplan/plan/plan.h"
 
 namespace somaplan::testplans {
 

@@ -12,10 +12,10 @@
 #include "client/fetch.h"
 #include "client/http.h"
 #include "process.h"
-#include "somaplan/geometry.h"
-#include "somaplan/io.h"
-#include "somaplan/library.h"
-#include "somaplan/server/sha256.h"
+#include "somaplan/geometry/geometry.h"
+#include "somaplan/input/io.h"
+#include "somaplan/input/library.h"
+#include "somaplan/api/sha256.h"
 
 namespace {
 
@@ -108,7 +108,7 @@ TEST_F(Daemon, FigureFromTheDaemonIsAssembledOverPtyAndTcp) {
             somaplan::normalize(somaplan::find_figure("cube")->shape.cells))
       << pty.out;
   // The digest: verified when the daemon sends one, a warning naming the hash until it does.
-  const std::string sha = somaplan::server::sha256_hex(slurp(saved));
+  const std::string sha = somaplan::api::sha256_hex(slurp(saved));
   EXPECT_TRUE(pty.err.find("SHA-256 verified via ") != std::string::npos ||
               pty.err.find("SHA-256 of the program is " + sha + " (not verified)") !=
                   std::string::npos)

@@ -18,9 +18,9 @@
 #include "link/tcp.h"
 #include "link/terminal.h"
 #include "process.h"
-#include "somaplan/geometry.h"
-#include "somaplan/io.h"
-#include "somaplan/library.h"
+#include "somaplan/geometry/geometry.h"
+#include "somaplan/input/io.h"
+#include "somaplan/input/library.h"
 
 namespace {
 
@@ -254,20 +254,13 @@ TEST(EndToEnd, ProgressIsABarOnATerminal) {
   ASSERT_EQ(::unlockpt(master), 0);
   int slave = ::open(::ptsname(master), O_RDWR | O_NOCTTY);
   ASSERT_GE(slave, 0);
-  std::vector<std::string> argv = client({"--tcp", "127.0.0.1:" + std::to_string(s.tcp_port)});
-  std::vector<char*> args;
-  for (auto& a : argv) args.push_back(a.data());
-  args.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, slave, 2);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
+  somaplan::testing::SpawnOptions to_pty;
+  to_pty.stderr_fd = slave;  // the client draws its progress bar only on a terminal
+  Child c(client({"--tcp", "127.0.0.1:" + std::to_string(s.tcp_port)}), scratch("progress"),
+          to_pty);
   ::close(slave);
   std::string seen;
   char buf[4096];
-  int status = 0;
   const auto deadline = std::chrono::steady_clock::now() + 30s;
   for (;;) {
     pollfd p{master, POLLIN, 0};
@@ -275,13 +268,13 @@ TEST(EndToEnd, ProgressIsABarOnATerminal) {
       ssize_t n = ::read(master, buf, sizeof buf);
       if (n > 0) seen.append(buf, static_cast<size_t>(n));
     }
-    if (::waitpid(pid, &status, WNOHANG) == pid) break;
+    if (!c.running()) break;
     if (std::chrono::steady_clock::now() > deadline) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
+      c.kill_hard();
       break;
     }
   }
+  const int status = c.exit_status_or(-1);
   for (;;) {  // what is still buffered
     pollfd p{master, POLLIN, 0};
     if (::poll(&p, 1, 50) <= 0) break;
@@ -290,7 +283,7 @@ TEST(EndToEnd, ProgressIsABarOnATerminal) {
     seen.append(buf, static_cast<size_t>(n));
   }
   ::close(master);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << seen;
+  EXPECT_EQ(status, 0) << seen;
   EXPECT_NE(seen.find("\rplan         [#"), std::string::npos) << seen;
   int lines = 0;
   for (const auto& p : lk::parse_module(somaplan::testing::slurp(cube_module_path())))

@@ -10,8 +10,8 @@
 
 #include "client/fetch.h"
 #include "client/http.h"
-#include "somaplan/errors.h"
-#include "somaplan/server/sha256.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/api/sha256.h"
 
 namespace {
 
@@ -81,7 +81,7 @@ cl::FetchRequest plan_request(const OneShotServer& s) {
 }
 
 TEST(Fetch, EveryDigestFormIsChecked) {
-  const std::string hex = somaplan::server::sha256_hex(kBody);
+  const std::string hex = somaplan::api::sha256_hex(kBody);
   // base64 of the same 32 bytes
   std::string bytes;
   for (size_t i = 0; i < hex.size(); i += 2)
@@ -126,7 +126,7 @@ TEST(Fetch, ADigestMismatchIsRefused) {
     EXPECT_EQ(std::string(e.what()),
               "content digest mismatch for plan p_1: X-Content-SHA256 says " + wrong + ", the " +
                   std::to_string(kBody.size()) + " bytes received hash to " +
-                  somaplan::server::sha256_hex(kBody));
+                  somaplan::api::sha256_hex(kBody));
   }
 }
 
@@ -137,7 +137,7 @@ TEST(Fetch, NoDigestWarnsOrIsRefusedOnRequest) {
       cl::fetch_val2(plan_request(server), [&](const std::string& m) { warning = m; });
   EXPECT_EQ(got.digest_header, "");
   EXPECT_EQ(warning, "warning: the daemon sent no content digest; SHA-256 of the program is " +
-                         somaplan::server::sha256_hex(kBody) + " (not verified)");
+                         somaplan::api::sha256_hex(kBody) + " (not verified)");
   cl::FetchRequest strict = plan_request(server);
   strict.require_digest = true;
   EXPECT_THROW(cl::fetch_val2(strict, {}), cl::FetchError);  // a weak ETag promises nothing

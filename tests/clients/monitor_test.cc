@@ -4,7 +4,7 @@
 #include "adept_sim/monitor.h"
 #include "link/dialogue.h"
 #include "link/module.h"
-#include "somaplan/errors.h"
+#include "somaplan/core/errors.h"
 
 namespace {
 

@@ -16,9 +16,9 @@
 #include <map>
 #include <set>
 
-#include "somaplan/geometry.h"
-#include "somaplan/library.h"
-#include "somaplan/solver.h"
+#include "somaplan/geometry/geometry.h"
+#include "somaplan/input/library.h"
+#include "somaplan/solve/solver.h"
 
 namespace somaplan {
 namespace {

@@ -1,4 +1,4 @@
-#include "somaplan/geometry.h"
+#include "somaplan/geometry/geometry.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The layered text and JSON readers: every error code with its exact place and words, round
 // trips, and the size bounds that keep hostile input cheap.
-#include "somaplan/io.h"
+#include "somaplan/input/io.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <functional>
 #include <string>
 
-#include "somaplan/errors.h"
+#include "somaplan/core/errors.h"
 
 namespace somaplan {
 namespace {

@@ -1,6 +1,6 @@
 // The shipped library's integrity: puzzles are valid part sets, every figure is a valid target
 // of its puzzle, names are unique and found case-insensitively, counts are sourced.
-#include "somaplan/library.h"
+#include "somaplan/input/library.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "somaplan/io.h"
+#include "process.h"
+#include "somaplan/input/io.h"
 
 namespace somaplan {
 namespace {
@@ -126,15 +127,9 @@ TEST(Library, CubeIsTheSomaCube) {
 // The real CLI: `somaplan figures --json` lists every figure with its counts, and
 // `somaplan figures cube` draws the cube in the text format, which reads back.
 std::string run(const std::string& args, int* status) {
-  std::string out;
-  FILE* p =
-      popen((std::string(SOMAPLAN_BIN_DIR) + "/somaplan " + args + " 2>/dev/null").c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  *status = pclose(p);
-  return out;
+  const testing::Result r = testing::run(testing::command("somaplan", args));
+  *status = r.status;
+  return r.out;
 }
 
 TEST(FiguresCommand, ListsAndDrawsTheLibrary) {
@@ -158,7 +153,7 @@ TEST(FiguresCommand, ListsAndDrawsTheLibrary) {
   EXPECT_EQ(status, 0);
   EXPECT_EQ(parse_shape_text(drawn).cells, find_figure("cube")->shape.cells);
   run("figures no_such_figure", &status);
-  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_EQ(status, 2);
 }
 
 }  // namespace

@@ -1,13 +1,13 @@
 // Parts and validate(): the Soma set of RULES.md, mirror partners, and every refusal of
 // validate() with the part or cell it names.
-#include "somaplan/parts.h"
+#include "somaplan/geometry/parts.h"
 
 #include <gtest/gtest.h>
 
 #include <functional>
 
-#include "somaplan/errors.h"
-#include "somaplan/library.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/input/library.h"
 
 namespace somaplan {
 namespace {

@@ -1,4 +1,4 @@
-#include "somaplan/solver.h"
+#include "somaplan/solve/solver.h"
 
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <random>
 #include <set>
 
-#include "somaplan/errors.h"
-#include "somaplan/parts.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/geometry/parts.h"
 
 namespace somaplan {
 namespace {

@@ -137,17 +137,14 @@ TEST(Daemon, NewJobsDuringTheDrainGet503) {
   const std::string id = longjob.body_json()["id"];
   ASSERT_TRUE(wait_until(
       [&] { return http(d.port, "GET", "/v1/jobs/" + id).body_json()["state"] == "running"; }, 10));
-  ::kill(d.pid, SIGTERM);
+  d.signal(SIGTERM);
   // The listener keeps answering during the grace period: new work is refused, reads work.
   ASSERT_TRUE(wait_until([&] { return http(d.port, "GET", "/readyz").status == 503; }, 3));
   auto r = post_json(d.port, "/v1/jobs", distinct_cube_job(7));
   EXPECT_EQ(r.status, 503) << r.body;
   EXPECT_EQ(http(d.port, "GET", "/v1/jobs/" + id).status, 200);
-  int status = 0;
-  ASSERT_TRUE(wait_until([&] { return waitpid(d.pid, &status, WNOHANG) == d.pid; }, 15));
-  d.pid = -1;
-  EXPECT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0);
+  ASSERT_TRUE(wait_until([&] { return !d.running(); }, 15));
+  EXPECT_EQ(d.child->exit_status_or(-1), 0);  // exited (not killed by a signal) with 0
 }
 
 }  // namespace

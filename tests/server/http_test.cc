@@ -7,12 +7,12 @@
 #include <set>
 #include <thread>
 
-#include "somaplan/check.h"
-#include "somaplan/io.h"
-#include "somaplan/library.h"
-#include "somaplan/plan_json.h"
-#include "somaplan/server/sha256.h"
-#include "somaplan/solver.h"
+#include "somaplan/check/check.h"
+#include "somaplan/input/io.h"
+#include "somaplan/input/library.h"
+#include "somaplan/plan/plan_json.h"
+#include "somaplan/api/sha256.h"
+#include "somaplan/solve/solver.h"
 #include "support.h"
 
 namespace somaplan::test {
@@ -66,8 +66,8 @@ TEST(Http, RoundTripSubmitPollPlanVal2SolutionsLists) {
   ASSERT_EQ(module.status, 200) << module.body;
   EXPECT_NE(module.body, val2.body);
   // Each form carries the SHA-256 of exactly its bytes (somaplan-client verifies it).
-  EXPECT_EQ(val2.header("x-content-sha256"), server::sha256_hex(val2.body));
-  EXPECT_EQ(module.header("x-content-sha256"), server::sha256_hex(module.body));
+  EXPECT_EQ(val2.header("x-content-sha256"), api::sha256_hex(val2.body));
+  EXPECT_EQ(module.header("x-content-sha256"), api::sha256_hex(module.body));
   EXPECT_NE(val2.header("x-content-sha256"), module.header("x-content-sha256"));
   expect_error(http(s.port, "GET", "/v1/plans/" + plan_id + "/val2?format=pdf"), 400, "bad_query");
 

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <set>
 
+#include "somaplan/api/routes.h"
 #include "support.h"
 
 namespace somaplan::test {
@@ -40,7 +41,7 @@ TEST(OpenApi, RoutesMatchBothWays) {
   for (const auto& [path, item] : doc["paths"].items())
     for (const auto& [method, op] : item.items())
       if (kMethods.count(method)) documented.insert({upper(method), path});
-  for (const auto& r : api::Api::routes()) served.insert({r.method, r.pattern});
+  for (const auto& r : api::routes()) served.insert({r.method, r.pattern});
   served.insert({"GET", "/"});  // the dashboard's static files
   for (const auto& d : documented)
     EXPECT_TRUE(served.count(d)) << "documented, not served: " << d.first << ' ' << d.second;

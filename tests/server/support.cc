@@ -179,12 +179,12 @@ TestServer::TestServer(const Options& o) {
   ec.heartbeat_s = 0.05;
   ec.worker_name = "test";
   engine = std::make_unique<server::Engine>(*store, ec);
-  api::ApiConfig ac;
+  server::HandlerConfig ac;
   ac.token = o.token;
   ac.auth_reads = o.auth_reads;
   ac.dashboard_dir = o.dashboard_dir;
   ac.body_limit = o.body_limit;
-  api = std::make_unique<api::Api>(*engine, ac);
+  api = std::make_unique<server::RequestHandler>(*engine, ac);
   server::ListenerConfig lc;
   lc.port = 0;
   lc.io_threads = 2;
@@ -218,17 +218,10 @@ Daemon::Daemon(const std::string& data_dir, const std::vector<std::string>& extr
                                    "--data-dir",    data_dir,      "--port-file",
                                    port_file,       "--log-level", "debug"};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
-  pid = fork();
-  if (pid == 0) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    dup2(fd, 1);
-    dup2(fd, 2);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
+  testing::SpawnOptions to_log;
+  to_log.out = testing::Output::append;  // stdout and stderr, across restarts on one data dir
+  to_log.log = log;
+  child = std::make_unique<testing::Child>(args, data_dir + "/daemon", to_log);
   wait_until(
       [&] {
         std::ifstream in(port_file);
@@ -240,31 +233,18 @@ Daemon::Daemon(const std::string& data_dir, const std::vector<std::string>& extr
 }
 
 bool Daemon::running() {
-  if (pid <= 0) return false;
-  int status = 0;
-  if (waitpid(pid, &status, WNOHANG) == pid) {
-    pid = -1;
-    return false;
-  }
-  return true;
+  return child->running();
 }
 
 void Daemon::kill_hard() {
-  if (pid <= 0) return;
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  pid = -1;
+  child->kill_hard();
 }
 
 int Daemon::terminate_and_wait(double timeout_s) {
-  if (pid <= 0) return -1;
-  ::kill(pid, SIGTERM);
-  int status = 0;
-  const bool done = wait_until([&] { return waitpid(pid, &status, WNOHANG) == pid; }, timeout_s);
-  if (!done) return -1;
-  pid = -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  if (!child->running()) return -1;
+  child->signal(SIGTERM);
+  if (!wait_until([&] { return !child->running(); }, timeout_s)) return -1;
+  return child->exit_status_or(-1);
 }
 
 Daemon::~Daemon() {

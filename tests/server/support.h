@@ -13,9 +13,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "somaplan/api/api.h"
+#include "process.h"
 #include "somaplan/server/engine.h"
 #include "somaplan/server/http_listener.h"
+#include "somaplan/server/request_handler.h"
 #include "somaplan/storage/store.h"
 
 namespace somaplan::test {
@@ -85,7 +86,7 @@ struct TestServer {
   TempDir dir;
   std::unique_ptr<storage::Store> store;
   std::unique_ptr<server::Engine> engine;
-  std::unique_ptr<api::Api> api;
+  std::unique_ptr<server::RequestHandler> api;
   std::unique_ptr<server::HttpListener> listener;
   uint16_t port = 0;
 };
@@ -97,7 +98,8 @@ struct Daemon {
   void kill_hard();                          // SIGKILL and reap
   int terminate_and_wait(double timeout_s);  // SIGTERM; exit status, or -1 on timeout
   bool running();
-  pid_t pid = -1;
+  void signal(int sig) { child->signal(sig); }
+  std::unique_ptr<testing::Child> child;
   uint16_t port = 0;
   std::string log;  // path of its stderr/stdout
 };

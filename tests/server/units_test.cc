@@ -7,19 +7,19 @@
 
 #include "somaplan/api/job_request.h"
 #include "somaplan/api/static_files.h"
-#include "somaplan/check.h"
-#include "somaplan/errors.h"
-#include "somaplan/plan_transform.h"
+#include "somaplan/check/check.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/assemble/plan_transform.h"
 #include "somaplan/server/config.h"
-#include "somaplan/server/job_spec.h"
-#include "somaplan/server/sha256.h"
+#include "somaplan/api/job_spec.h"
+#include "somaplan/api/sha256.h"
 #include "support.h"
 
 namespace somaplan::test {
 namespace {
 
 TEST(Sha256, KnownVectors) {
-  using server::sha256_hex;
+  using api::sha256_hex;
   EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   EXPECT_EQ(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
@@ -40,18 +40,18 @@ json ell_shape() {
 }
 
 TEST(ShapeHash, SameAnywhereOnTheTableAndTurnedAboutTheVertical) {
-  const std::string h = server::shape_hash(cells_of(ell_shape()));
+  const std::string h = api::shape_hash(cells_of(ell_shape()));
   EXPECT_EQ(h.size(), 64u);
   for (int q = 0; q < 4; ++q)
-    EXPECT_EQ(server::shape_hash(cells_of(turned_cells(ell_shape(), q, 7 - q, -3 * q))), h) << q;
+    EXPECT_EQ(api::shape_hash(cells_of(turned_cells(ell_shape(), q, 7 - q, -3 * q))), h) << q;
   // Its mirror image is another shape (no vertical turn maps one onto the other).
   json mirror = json::array();
   for (const auto& c : ell_shape()) mirror.push_back({-c[0].get<int>(), c[1], c[2]});
-  EXPECT_NE(server::shape_hash(cells_of(mirror)), h);
+  EXPECT_NE(api::shape_hash(cells_of(mirror)), h);
   // Lying on its side is another shape too: gravity tells.
   json side = json::array();
   for (const auto& c : ell_shape()) side.push_back({c[2], c[1], c[0]});
-  EXPECT_NE(server::shape_hash(cells_of(side)), h);
+  EXPECT_NE(api::shape_hash(cells_of(side)), h);
 }
 
 TEST(TableMove, FindsTheTurnAndOffset) {
@@ -72,9 +72,9 @@ std::string cube_request(int dx = 0, int dy = 0) {
 }
 
 TEST(JobRequest, KeysSeparateIdenticalMovedAndDifferentRequests) {
-  const auto a = server::job_keys(api::parse_job_request(cube_request()));
-  const auto b = server::job_keys(api::parse_job_request(cube_request(4, -1)));
-  const auto figure = server::job_keys(api::parse_job_request(R"({"figure": "cube"})"));
+  const auto a = api::job_keys(api::parse_job_request(cube_request()));
+  const auto b = api::job_keys(api::parse_job_request(cube_request(4, -1)));
+  const auto figure = api::job_keys(api::parse_job_request(R"({"figure": "cube"})"));
   EXPECT_EQ(a.shape_hash, b.shape_hash);
   EXPECT_EQ(a.input_key, b.input_key);
   EXPECT_NE(a.exact_key, b.exact_key);
@@ -82,11 +82,11 @@ TEST(JobRequest, KeysSeparateIdenticalMovedAndDifferentRequests) {
   auto k = api::parse_job_request(
       json{{"shape", {{"cells", cube_cells()}}}, {"options", {{"best_k", 2}}}}.dump());
   EXPECT_EQ(k.options.best_k, 2);
-  EXPECT_NE(server::job_keys(k).input_key, a.input_key);
+  EXPECT_NE(api::job_keys(k).input_key, a.input_key);
   // The stored form reads back to the same keys.
   const auto spec = api::parse_job_request(cube_request(1, 1));
-  const auto back = server::spec_from_json(server::spec_to_json(spec));
-  EXPECT_EQ(server::job_keys(back).exact_key, server::job_keys(spec).exact_key);
+  const auto back = api::spec_from_json(api::spec_to_json(spec));
+  EXPECT_EQ(api::job_keys(back).exact_key, api::job_keys(spec).exact_key);
 }
 
 void expect_input_error(const std::string& body, const std::string& code,

@@ -9,12 +9,13 @@
 #include <set>
 #include <sstream>
 
-#include "somaplan/check.h"
-#include "somaplan/errors.h"
-#include "somaplan/plan_json.h"
-#include "somaplan/val2.h"
-#include "somaplan/val2_parse.h"
-#include "somaplan/wrist.h"
+#include "process.h"
+#include "somaplan/assemble/wrist.h"
+#include "somaplan/check/check.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/plan/plan_json.h"
+#include "somaplan/val2/val2.h"
+#include "somaplan/val2/val2_parse.h"
 #include "val2_support.h"
 
 namespace somaplan {
@@ -351,9 +352,9 @@ TEST(Val2Emit, WriteFileAndCommandLine) {
 
   const std::string json = dir + "/val2_test_cube.json";
   std::ofstream(json) << plan_to_json(plan).dump();
-  const std::string bin = std::string(SOMAPLAN_BIN_DIR) + "/somaplan";
   const std::string out = dir + "/val2_test_cli.txt";
-  ASSERT_EQ(std::system((bin + " val2 " + json + " --text -o " + out).c_str()), 0);
+  ASSERT_EQ(testing::run(testing::command("somaplan", "val2 " + json + " --text -o " + out)).status,
+            0);
   std::ifstream cli(out, std::ios::binary);
   std::stringstream cli_bytes;
   cli_bytes << cli.rdbuf();
@@ -363,14 +364,10 @@ TEST(Val2Emit, WriteFileAndCommandLine) {
   narrow.robot.wrist_roll_min_deg = -10;
   narrow.robot.wrist_roll_max_deg = 10;
   std::ofstream(json) << plan_to_json(narrow).dump();
-  const std::string err = dir + "/val2_test_cli.err";
-  const int rc = std::system((bin + " val2 " + json + " 2> " + err + " > /dev/null").c_str());
-  EXPECT_EQ(WEXITSTATUS(rc), 2);
-  std::ifstream e(err);
-  std::stringstream message;
-  message << e.rdbuf();
-  EXPECT_NE(message.str().find("step 0"), std::string::npos) << message.str();
-  EXPECT_NE(message.str().find("wrist"), std::string::npos) << message.str();
+  const testing::Result narrow_run = testing::run(testing::command("somaplan", "val2 " + json));
+  EXPECT_EQ(narrow_run.status, 2);
+  EXPECT_NE(narrow_run.err.find("step 0"), std::string::npos) << narrow_run.err;
+  EXPECT_NE(narrow_run.err.find("wrist"), std::string::npos) << narrow_run.err;
 }
 
 }  // namespace

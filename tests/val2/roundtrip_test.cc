@@ -4,11 +4,11 @@
 
 #include <string>
 
-#include "somaplan/check.h"
-#include "somaplan/errors.h"
-#include "somaplan/val2.h"
-#include "somaplan/val2_parse.h"
-#include "somaplan/wrist.h"
+#include "somaplan/check/check.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/val2/val2.h"
+#include "somaplan/val2/val2_parse.h"
+#include "somaplan/assemble/wrist.h"
 #include "val2_support.h"
 
 namespace somaplan {

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "somaplan/assembly.h"
-#include "somaplan/geometry.h"
-#include "somaplan/library.h"
-#include "somaplan/plan.h"
-#include "somaplan/robot.h"
+#include "somaplan/assemble/assembly.h"
+#include "somaplan/geometry/geometry.h"
+#include "somaplan/input/library.h"
+#include "somaplan/plan/plan.h"
+#include "somaplan/geometry/robot.h"
 
 namespace somaplan::testing {
 

@@ -6,9 +6,9 @@
 #include <cstdlib>
 #include <functional>
 
-#include "somaplan/errors.h"
-#include "somaplan/val2.h"
-#include "somaplan/wrist.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/val2/val2.h"
+#include "somaplan/assemble/wrist.h"
 #include "val2_support.h"
 
 namespace somaplan {

@@ -13,7 +13,7 @@
 
 #include <string_view>
 
-#include "somaplan/server/job_spec.h"
+#include "somaplan/api/job_spec.h"
 
 namespace somaplan::api {
 
@@ -24,6 +24,6 @@ inline constexpr int kMaxJsonDepth = 64;
 // an error, not a stack to exhaust). Throws InputError("too_deep", "line L, column C", ...).
 void check_json_depth(std::string_view text, int max_depth = kMaxJsonDepth);
 
-server::JobSpec parse_job_request(std::string_view body);
+api::JobSpec parse_job_request(std::string_view body);
 
 }  // namespace somaplan::api

@@ -7,18 +7,16 @@
 #include <string>
 #include <vector>
 
-#include "somaplan/api/api.h"
 #include "somaplan/server/engine.h"
 #include "somaplan/server/http_listener.h"
+#include "somaplan/server/request_handler.h"
 
 namespace somaplan::server {
-
-inline constexpr uint16_t kDefaultPort = 8420;
 
 struct DaemonConfig {
   ListenerConfig listener;  // bind, port, io_threads, body_limit, header_limit, timeouts
   EngineConfig engine;      // workers, max_queued, lease_s, heartbeat_s
-  api::ApiConfig api;       // token, auth_reads, cors_origin, dashboard_dir
+  HandlerConfig api;        // token, auth_reads, cors_origin, dashboard_dir
   std::string data_dir = "./data";
   std::string db;         // "" = <data_dir>/somaplan.db
   double grace_s = 20;    // SIGTERM: how long running jobs may finish before requeue

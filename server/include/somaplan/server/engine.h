@@ -21,11 +21,14 @@
 #include <thread>
 #include <vector>
 
-#include "somaplan/assembly.h"
-#include "somaplan/server/job_spec.h"
+#include "somaplan/api/job_spec.h"
+#include "somaplan/assemble/assembly.h"
 #include "somaplan/storage/store.h"
 
 namespace somaplan::server {
+
+using api::JobKeys;
+using api::JobSpec;
 
 struct EngineConfig {
   int workers = 2;        // planning threads

@@ -1,5 +1,5 @@
 // The HTTP listener: Boost.Beast over Asio, asynchronous, a few I/O threads. It turns bytes into
-// api::Request, asks the Api, writes the Response. It knows no routes and no jobs.
+// api::Request, asks the RequestHandler, writes the Response. It knows no routes and no jobs.
 //
 // Per connection: the whole request (headers and body) must arrive within request_timeout_s
 // of its first byte being awaited, and a kept-alive connection idles at most idle_timeout_s;
@@ -12,13 +12,16 @@
 #include <memory>
 #include <string>
 
-#include "somaplan/api/api.h"
+#include "somaplan/server/request_handler.h"
 
 namespace somaplan::server {
 
+// The daemon's port unless told otherwise (README, docs, the client's default).
+inline constexpr uint16_t kDefaultPort = 8420;
+
 struct ListenerConfig {
   std::string bind = "127.0.0.1";
-  uint16_t port = 8420;  // 0 = any free port (read it back from start())
+  uint16_t port = kDefaultPort;  // 0 = any free port (read it back from start())
   int io_threads = 2;
   size_t body_limit = 256 * 1024;  // the planner reads at most kMaxInputBytes of JSON
   size_t header_limit = 16 * 1024;
@@ -28,7 +31,7 @@ struct ListenerConfig {
 
 class HttpListener {
  public:
-  HttpListener(api::Api& api, ListenerConfig config);
+  HttpListener(RequestHandler& api, ListenerConfig config);
   ~HttpListener();
   HttpListener(const HttpListener&) = delete;
   HttpListener& operator=(const HttpListener&) = delete;

@@ -1,0 +1,33 @@
+// Query and path parameters, validated: each reader throws ApiError(400, ...) naming the
+// parameter, so a handler only sees values that are right.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "somaplan/api/http.h"
+
+namespace somaplan::api {
+
+inline constexpr int kDefaultPage = 50;
+inline constexpr int kMaxPage = 500;
+
+// ?limit=N, 1..kMaxPage; kDefaultPage when absent.
+int page_limit(const Request& req);
+
+// ?cursor=C, a next_cursor of an earlier page; 0 (the start) when absent.
+int64_t page_cursor(const Request& req);
+
+// The next page's cursor when this page was full, else null (the last page).
+nlohmann::json next_cursor(int64_t last_seq, size_t got, int limit);
+
+// A job or plan id: prefix ("j_", "p_") and 16 lower-case hex digits.
+bool is_hex_id(const std::string& s, const char* prefix);
+
+// A shape hash: 64 lower-case hex digits (SHA-256).
+bool is_shape_hash(const std::string& s);
+
+}  // namespace somaplan::api

@@ -1,0 +1,29 @@
+// JSON views of stored records, as the API answers them (docs/api.md): plain functions of a
+// record and the time, so they can be tested without a daemon.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "somaplan/api/http.h"
+#include "somaplan/storage/records.h"
+
+namespace somaplan::api {
+
+// Seconds since the epoch as "2026-12-15T19:57:56.123Z"; "" for t <= 0 (not yet).
+std::string iso_time(double t);
+
+// A job: state, stage, progress, timings (against now for a job not finished), outcome, links;
+// with plans, the ids of its plans in rank order.
+nlohmann::json job_view(const storage::JobRecord& j, const std::vector<storage::PlanRecord>* plans,
+                        double now);
+
+// A plan in a list: ids, rank, links, and the plan's own stats.
+nlohmann::json plan_summary(const storage::PlanRecord& p);
+
+// A JSON answer (invalid UTF-8 in strings replaced, never thrown on).
+Response json_response(int status, const nlohmann::json& body);
+
+}  // namespace somaplan::api

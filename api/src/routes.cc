@@ -1,0 +1,56 @@
+#include "somaplan/api/routes.h"
+
+namespace somaplan::api {
+namespace {
+
+constexpr RouteInfo kRoutes[] = {
+    {"POST", "/v1/jobs", RouteId::post_job, false},
+    {"GET", "/v1/jobs", RouteId::list_jobs, false},
+    {"GET", "/v1/jobs/{id}", RouteId::get_job, false},
+    {"DELETE", "/v1/jobs/{id}", RouteId::delete_job, false},
+    {"GET", "/v1/shapes/{hash}/plans", RouteId::shape_plans, false},
+    {"GET", "/v1/shapes/{hash}/solutions", RouteId::shape_solutions, false},
+    {"GET", "/v1/plans/{id}", RouteId::get_plan, false},
+    {"GET", "/v1/plans/{id}/val2", RouteId::get_val2, false},
+    {"GET", "/v1/stats", RouteId::get_stats, false},
+    {"GET", "/healthz", RouteId::healthz, true},
+    {"GET", "/readyz", RouteId::readyz, true},
+    {"GET", "/metrics", RouteId::metrics, true},
+};
+
+}  // namespace
+
+std::span<const RouteInfo> routes() {
+  return kRoutes;
+}
+
+std::vector<std::string> split_path(const std::string& path) {
+  std::vector<std::string> out;
+  size_t start = 1;
+  while (start <= path.size()) {
+    size_t end = path.find('/', start);
+    if (end == std::string::npos) end = path.size();
+    out.push_back(path.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
+
+bool match_route(const char* pattern, const std::vector<std::string>& segments,
+                 PathParams& params) {
+  const auto parts = split_path(pattern);
+  if (parts.size() != segments.size()) return false;
+  PathParams p;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    if (parts[i].size() > 2 && parts[i].front() == '{') {
+      if (segments[i].empty()) return false;
+      p[parts[i].substr(1, parts[i].size() - 2)] = segments[i];
+    } else if (parts[i] != segments[i]) {
+      return false;
+    }
+  }
+  params = std::move(p);
+  return true;
+}
+
+}  // namespace somaplan::api

@@ -1,0 +1,126 @@
+// The assembly planner: from general solutions to executable plans (RULES.md sections 2-8).
+//
+// For each fixed-position solution from the solution finder: a gravitationally stable order with
+// valid put grasps (the last part may be pushed), regrasps on the table, pad offsets. Failure
+// directs the backtracking (to the part in the way; into the solution finder for an orientation
+// no regrasp reaches). Boredom gives a solution up after its budget.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "somaplan/geometry/parts.h"
+#include "somaplan/plan/plan.h"
+#include "somaplan/geometry/robot.h"
+
+namespace somaplan {
+
+// Ranking of plans: fewer manipulations in total, then fewer pushes, then fewer pad offsets in
+// total (less accumulated spacing for zvpaticube to close), then the earlier solution in the
+// solver's deterministic order. Within one solution the order is the cheapest by the same
+// (manipulations, pushes); among equals, the dynamic program's first (lowest part index first).
+struct PlanOptions {
+  int best_k = 1;              // how many plans to return, best first
+  bool boredom = true;         // false: complete search (no per-solution budget, no deadline)
+  uint64_t max_solutions = 0;  // stop after examining this many solutions (0: no limit)
+  // Stop as soon as best_k plans are found, each from its solution's first order found
+  // depth-first (fast; not the best plans). Default: examine every solution, best orders.
+  bool first_found = false;
+};
+
+// What the ordering searches did and what each rule saved (ordering.h explains each).
+struct OrderStats {
+  uint64_t states = 0;            // assemblage states expanded
+  uint64_t entries_tried = 0;     // (part, state) entry tests
+  uint64_t memo_hits = 0;         // a state reached again by another order: work saved
+  uint64_t rejected_path = 0;     // entry tests refuted by RULES 4.1
+  uint64_t rejected_support = 0;  // ... by 4.2
+  uint64_t rejected_fingers = 0;  // ... by 4.3
+  uint64_t rejected_gripper = 0;  // ... by 4.4
+  uint64_t rejected_regrasp = 0;  // ... by the per-part manipulation limit (5)
+  uint64_t dead_part_prunes = 0;  // states refuted because a missing part can never enter
+  uint64_t backjumps = 0;         // failure-directed backjumps to a culprit
+  uint64_t levels_skipped = 0;    // search levels those backjumps leapt over
+  bool bored = false;             // stopped by a deadline before a verdict
+  OrderStats& operator+=(const OrderStats& o);
+};
+
+// Why a solution is not assemblable: the failure furthest along the pipeline that refuted it.
+enum class Failure {
+  none,
+  path,                // every order leaves a cell of the assemblage above some part
+  support,             // no order supports every part
+  finger_clearance,    // no valid put grasp: fingers blocked
+  gripper_clearance,   // no valid put grasp: gripper below the assemblage
+  regrasp_impossible,  // some part cannot be brought into its final orientation
+  pad_cycle,           // parts interlocked along an axis
+  bored,               // budget ran out before a verdict
+};
+
+const char* to_string(Failure f);
+
+// Watch and steer a running plan/census from another thread.
+struct PlanControl {
+  std::atomic<bool> cancel{false};
+  std::atomic<uint64_t> solutions_examined{0};
+  std::atomic<uint64_t> plans_found{0};
+  std::atomic<uint64_t> bored{0};
+  std::atomic<int> stage{0};  // 0 solving, 1 ordering, 2 regrasping, 3 padding, 4 done
+};
+
+// Counts over every fixed-position solution (RULES.md 8 gives the cube's figures).
+struct Census {
+  uint64_t fixed_solutions = 0;
+  uint64_t put_graspable_no_push = 0;    // an order with valid put grasps, no push
+  uint64_t put_graspable_with_push = 0;  // ... allowing the last-part push
+  uint64_t pad_cycle = 0;
+  std::vector<uint64_t> assemblable;  // [m] = assemblable with at most m manipulations/part
+  std::vector<uint64_t> failures;     // indexed by Failure
+  uint64_t nodes = 0;                 // ordering search nodes
+  double seconds = 0;
+  uint64_t entries_tried = 0;  // (part, assemblage) entry tests
+  bool cancelled = false;
+  uint64_t solver_nodes = 0;    // the solution finder's nodes
+  double regrasp_seconds = 0;   // validation and regrasp tables, before solving
+  double ordering_seconds = 0;  // per-solution stages (relations, verdict, pads);
+                                // the rest of seconds is the solution finder
+};
+
+// no_plan is a proof: every solution was examined. bored: a budget, the deadline or
+// PlanOptions::max_solutions stopped the search first, so no verdict.
+enum class PlanStatus { succeeded, no_plan, bored, cancelled };
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::no_plan;
+  std::vector<Plan> plans;  // best first, at most best_k; every one passed check_plan
+  uint64_t solutions_examined = 0;
+  uint64_t solutions_bored = 0;
+  std::vector<uint64_t> failures;  // indexed by Failure, over the solutions examined
+  double seconds = 0;
+  uint64_t placements_removed = 0;  // placements dropped before solving: no regrasp reaches them
+  uint64_t solver_nodes = 0;
+  double regrasp_seconds = 0;   // building the regrasp tables
+  double ordering_seconds = 0;  // per-solution stages (orders, pads, plans, check_plan)
+  OrderStats order;             // the ordering searches, summed over solutions
+  uint64_t plans_rejected = 0;  // plans check_plan refused (a planner bug if ever non-zero)
+  uint64_t wrist_refused = 0;   // plans whose motions leave the wrist's roll range (wrist.h)
+  std::string last_rejection;
+};
+
+// Plans. Inputs must be valid (validate, validate_layout); throws InputError otherwise.
+PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout& layout,
+                         const RobotSettings& robot, const PlanOptions& options,
+                         PlanControl* control);
+
+// RULES.md 7: recompute every step's pad offsets from the final cells of the plan's steps.
+// Returns false (offsets untouched) when the touching relation along an axis has a cycle.
+// Used by the planner and by anything that turns a cached plan about the vertical axis.
+bool assign_pads(Plan& plan);
+
+// The census: every fixed-position solution through every stage, complete (no boredom).
+Census census(const Shape& target, const PartSet& parts, const Layout& layout,
+              const RobotSettings& robot, PlanControl* control);
+
+}  // namespace somaplan

@@ -1,0 +1,383 @@
+// The assembly planner: solutions -> orders, grasps, regrasps, pads -> checked plans.
+//
+// Pipeline per job (RULES.md 2-8):
+//  1. regrasp tables, once per part (regrasp.h): which held poses each part can be brought into;
+//     orientations no grasp reaches are dropped before the solution finder runs (failure-directed
+//     backtracking into the solver, decided ahead; counted as placements_removed).
+//  2. per solution: the part relations (ordering.h build_model), the verdict (how far along the
+//     rules the best order gets), pads (pads.h), then the best order (or the first, on request).
+//  3. plans are built from the order and the regrasp nodes and replayed by check_plan.
+#include "somaplan/assemble/assembly.h"
+
+#include <algorithm>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <tuple>
+
+#include "ordering.h"
+#include "pads.h"
+#include "regrasp.h"
+#include "somaplan/check/check.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/solve/solver.h"
+#include "somaplan/assemble/wrist.h"
+
+namespace somaplan {
+
+const char* to_string(Failure f) {
+  switch (f) {
+    case Failure::none:
+      return "none";
+    case Failure::path:
+      return "path";
+    case Failure::support:
+      return "support";
+    case Failure::finger_clearance:
+      return "finger_clearance";
+    case Failure::gripper_clearance:
+      return "gripper_clearance";
+    case Failure::regrasp_impossible:
+      return "regrasp_impossible";
+    case Failure::pad_cycle:
+      return "pad_cycle";
+    case Failure::bored:
+      return "bored";
+  }
+  return "?";
+}
+
+namespace detail {
+
+namespace {
+
+constexpr int kFailureCount = static_cast<int>(Failure::bored) + 1;
+
+int floor_div2(int v) {
+  return v >= 0 ? v / 2 : -((-v + 1) / 2);
+}
+
+}  // namespace
+
+// Everything decided once per job.
+struct Job {
+  const Shape& target;
+  const PartSet& parts;
+  const RobotSettings& robot;
+  std::vector<const Presentation*> presented;  // per part
+  std::vector<PartRegrasp> regrasp;            // per part
+};
+
+Job prepare(const Shape& target, const PartSet& parts, const Layout& layout,
+            const RobotSettings& robot) {
+  validate(target, parts, kDefaultMaxCells);
+  validate_layout(layout, parts);
+  if (robot.max_manipulations < 0 || robot.max_manipulations > 8)
+    throw InputError("bad_robot", "robot.max_manipulations",
+                     "max_manipulations must be between 0 and 8, got " +
+                         std::to_string(robot.max_manipulations));
+  if (parts.size() > static_cast<size_t>(kMaxOrderParts))
+    throw InputError(
+        "too_many_parts", "parts",
+        "the assembly planner handles at most " + std::to_string(kMaxOrderParts) + " parts");
+  Job job{target, parts, robot, {}, {}};
+  for (const Part& p : parts) {
+    auto it = std::find_if(layout.begin(), layout.end(),
+                           [&](const Presentation& pr) { return pr.part == p.name; });
+    job.presented.push_back(&*it);
+    job.regrasp.push_back(build_regrasp(p, *it, robot));
+  }
+  return job;
+}
+
+Cell centre_cell(const Shape& target) {
+  Box b = bounding_box(target.cells);
+  return Cell{floor_div2(b.min.x + b.max.x), floor_div2(b.min.y + b.max.y), 0};
+}
+
+// How many placements inside the target the regrasp filter removes (for the record).
+uint64_t placements_removed(const Job& job) {
+  std::set<Cell> inside(job.target.cells.begin(), job.target.cells.end());
+  uint64_t removed = 0;
+  for (const PartRegrasp& r : job.regrasp) {
+    for (size_t o = 0; o < r.orientations.size(); ++o) {
+      if (r.reachable[o]) continue;
+      const Cells& cells = r.orientations[o].cells;
+      for (const Cell& t : job.target.cells) {
+        Cell off = t - cells.front();
+        bool fits = std::all_of(cells.begin(), cells.end(),
+                                [&](Cell c) { return inside.count(c + off) > 0; });
+        removed += fits;
+      }
+    }
+  }
+  return removed;
+}
+
+Failure classify(const Verdict& v, bool pad_cycle) {
+  if (v.with_push <= kFailsPath) return Failure::path;
+  if (v.with_push == kFailsSupport) return Failure::support;
+  if (v.with_push == kFailsFingers) return Failure::finger_clearance;
+  if (v.with_push == kFailsGripper) return Failure::gripper_clearance;
+  if (v.with_push == kGraspable) return Failure::regrasp_impossible;
+  if (pad_cycle) return Failure::pad_cycle;
+  return Failure::none;
+}
+
+Plan build_plan(const Job& job, const Solution& s, const SolutionModel& m, const Order& order,
+                const Pads& pads, uint64_t index) {
+  Plan plan;
+  plan.target = job.target;
+  plan.parts = job.parts;
+  plan.robot = job.robot;
+  plan.centre = centre_cell(job.target);
+  for (const OrderEntry& e : order.entries) {
+    const PlacedPart& placed = s.parts[e.part];
+    const PartEntry& pe = m.parts[e.part];
+    const PutOption& o = (e.pushed ? pe.push : pe.straight)[e.option];
+    const PartRegrasp& r = job.regrasp[placed.part];
+    Step step;
+    step.part = job.parts[placed.part].name;
+    step.location = job.presented[placed.part]->location;
+    step.presented = job.presented[placed.part]->cells;
+    step.acquisition = r.acquisition;
+    step.manipulations = manipulations_to(r, o.node, &step.acquire_grasp);
+    step.final_cells = placed.cells;
+    step.put_grasp = o.grasp;
+    if (e.pushed) {
+      Push push;
+      push.axis = o.grasp.axis;
+      push.direction = o.push;
+      Cell ax = o.grasp.axis == FingerAxis::x ? Cell{o.push, 0, 0} : Cell{0, o.push, 0};
+      push.displaced = translate(placed.cells, ax);
+      step.push = push;
+    }
+    step.pad_x = pads.x[e.part];
+    step.pad_y = pads.y[e.part];
+    plan.steps.push_back(std::move(step));
+  }
+  plan.stats.manipulations = order.manipulations;
+  plan.stats.pushes = order.pushes;
+  plan.stats.solution_index = index;
+  return plan;
+}
+
+// Ranking (documented in assembly.h): fewer manipulations, fewer pushes, fewer pads in total
+// (less accumulated spacing), then the earlier solution.
+using RankKey = std::tuple<int, int, int, uint64_t>;
+
+RankKey rank_key(const Plan& p) {
+  int pads = 0;
+  for (const Step& st : p.steps) pads += st.pad_x + st.pad_y;
+  return {p.stats.manipulations, p.stats.pushes, pads, p.stats.solution_index};
+}
+
+RankKey rank_key(const Order& o, const Pads& pads, uint64_t index) {
+  int sum = 0;
+  for (size_t i = 0; i < pads.x.size(); ++i) sum += pads.x[i] + pads.y[i];
+  return {o.manipulations, o.pushes, sum, index};
+}
+
+bool better(const Plan& a, const Plan& b) {
+  return rank_key(a) < rank_key(b);
+}
+
+}  // namespace detail
+
+PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout& layout,
+                         const RobotSettings& robot, const PlanOptions& options,
+                         PlanControl* control) {
+  using namespace detail;
+  const int64_t start = now_ns();
+  if (control) control->stage.store(2);  // the regrasp tables come first
+  Job job = prepare(target, parts, layout, robot);
+  if (control) control->stage.store(0);
+  PlanResult result;
+  result.failures.assign(kFailureCount, 0);
+  result.placements_removed = placements_removed(job);
+  result.regrasp_seconds = (now_ns() - start) * 1e-9;
+  const int64_t job_deadline =
+      options.boredom ? start + static_cast<int64_t>(robot.job_deadline_s * 1e9) : 0;
+  const int best_k = std::max(1, options.best_k);
+  bool cancelled = false, job_bored = false;
+
+  SolverOptions so;
+  so.threads = 1;  // deterministic solution order; the search stops from the sink
+  // allow_orientation breaks the target's symmetry, so the solver searches directly here.
+  so.allow_orientation = [&job](int part, int orientation) {
+    return static_cast<bool>(job.regrasp[part].reachable[orientation]);
+  };
+  SolveControl solve_control;
+  // The solver may search a long while between two solutions (Bedlam): let it see the job's
+  // cancel flag and deadline on its own, not only when it next reports a solution.
+  std::atomic<bool> deadline_passed{false};
+  solve_control.should_stop = [&]() {
+    if (job_deadline && now_ns() > job_deadline) deadline_passed.store(true);
+    return (control && control->cancel.load()) || deadline_passed.load();
+  };
+  bool limit_reached = false;  // stopped by max_solutions: nothing is proved
+  SolutionModel model;         // rebuilt in place for every solution
+  uint64_t index = 0;
+  auto sink = [&](const Solution& s) -> bool {
+    if (control && control->cancel.load()) {
+      cancelled = true;
+      return false;
+    }
+    const uint64_t i = index++;
+    ++result.solutions_examined;
+    if (control) {
+      control->solutions_examined.store(result.solutions_examined);
+      control->stage.store(1);
+    }
+    const int64_t sink_start = now_ns();
+    build_model(target, parts, s, job.regrasp, &model);
+    const SolutionModel& m = model;
+    Verdict v = verdict(m, robot.max_manipulations, robot.allow_last_push, &result.order);
+    Pads pads = pad_offsets(m.touch_x, m.touch_y);
+    Failure f = classify(v, pads.cycle);
+    if (f == Failure::none) {
+      int64_t now = now_ns();
+      int64_t deadline =
+          options.boredom ? now + static_cast<int64_t>(robot.solution_budget_s * 1e9) : 0;
+      if (job_deadline && (deadline == 0 || job_deadline < deadline)) deadline = job_deadline;
+      Order order;
+      OrderStats os;
+      bool found = options.first_found ? first_order(m, robot.max_manipulations,
+                                                     robot.allow_last_push, deadline, &order, &os)
+                                       : best_order(m, robot.max_manipulations,
+                                                    robot.allow_last_push, deadline, &order, &os);
+      result.order += os;
+      if (os.bored) {
+        f = Failure::bored;
+        ++result.solutions_bored;
+        if (control) control->bored.fetch_add(1);
+      } else if (!found) {
+        // The verdict said an order exists within the limit; the searches must agree.
+        throw std::logic_error("assembly planner: verdict and order search disagree");
+      } else if (result.plans.size() >= static_cast<size_t>(best_k) &&
+                 !(rank_key(order, pads, i) < rank_key(result.plans.back()))) {
+        // Ranked out before it is built: the best_k kept so far are all better.
+      } else {
+        Plan plan = build_plan(job, s, m, order, pads, i);
+        // The wrist's roll range is decided here, in the planner (the source left it to the
+        // VAL II translation, where only one of two alike grips was in fact possible): a
+        // plan the wrist cannot follow along every motion is refused like a broken one.
+        const std::optional<Violation> violation = check_plan(plan);
+        std::optional<WristError> wrist_error;
+        if (!violation) wrist_error = resolve_wrist(plan, robot).error;
+        if (violation) {
+          ++result.plans_rejected;
+          result.last_rejection = to_string(*violation);
+        } else if (wrist_error) {
+          ++result.wrist_refused;
+          result.last_rejection = "wrist: " + to_string(*wrist_error);
+        } else {
+          // Keep the best_k best, in order (upper_bound: equal keys keep arrival order).
+          auto at = std::upper_bound(result.plans.begin(), result.plans.end(), plan, better);
+          if (at - result.plans.begin() < best_k) {
+            result.plans.insert(at, std::move(plan));
+            if (result.plans.size() > static_cast<size_t>(best_k)) result.plans.pop_back();
+          }
+          if (control) control->plans_found.fetch_add(1);
+        }
+      }
+    }
+    ++result.failures[static_cast<int>(f)];
+    result.ordering_seconds += (now_ns() - sink_start) * 1e-9;
+    if (control) control->stage.store(0);
+    if (options.first_found && result.plans.size() >= static_cast<size_t>(best_k)) return false;
+    if (options.max_solutions && result.solutions_examined >= options.max_solutions) {
+      limit_reached = true;
+      return false;
+    }
+    if (job_deadline && now_ns() > job_deadline) {
+      job_bored = true;
+      return false;
+    }
+    return true;
+  };
+  SolveStats ss = solve(target, parts, SolveMode::all, so, &solve_control, sink);
+  result.solver_nodes = ss.nodes;
+  if (ss.cancelled) {
+    if (control && control->cancel.load()) cancelled = true;
+    if (deadline_passed.load()) job_bored = true;
+  }
+  if (control) control->stage.store(4);
+  result.seconds = (now_ns() - start) * 1e-9;
+  if (cancelled)
+    result.status = PlanStatus::cancelled;
+  else if (!result.plans.empty())
+    result.status = PlanStatus::succeeded;
+  else if (job_bored || result.solutions_bored || limit_reached)
+    result.status = PlanStatus::bored;
+  else
+    result.status = PlanStatus::no_plan;
+  return result;
+}
+
+bool assign_pads(Plan& plan) {
+  std::vector<Cells> finals;
+  for (const Step& s : plan.steps) finals.push_back(s.final_cells);
+  if (finals.empty()) return true;
+  const detail::Pads pads = detail::pad_offsets(finals);
+  if (pads.cycle) return false;
+  for (size_t i = 0; i < plan.steps.size(); ++i) {
+    plan.steps[i].pad_x = pads.x[i];
+    plan.steps[i].pad_y = pads.y[i];
+  }
+  return true;
+}
+
+Census census(const Shape& target, const PartSet& parts, const Layout& layout,
+              const RobotSettings& robot, PlanControl* control) {
+  using namespace detail;
+  const int64_t start = now_ns();
+  Job job = prepare(target, parts, layout, robot);
+  Census c;
+  c.failures.assign(kFailureCount, 0);
+  c.assemblable.assign(robot.max_manipulations + 1, 0);
+  const int M = robot.max_manipulations;
+  OrderStats os;
+  bool cancelled = false;
+  SolverOptions so;
+  so.threads = 1;  // every fixed-position solution, no orientation filter: the census is complete
+  // One solution per symmetry class, each class's images reported: about 5x faster than the
+  // direct search for the cube's 11520 (bench/solver_bench.cc BM_CubeAll_*).
+  so.expand_orbits = true;
+  SolveControl solve_control;
+  SolutionModel model;  // rebuilt in place for every solution
+  auto sink = [&](const Solution& s) -> bool {
+    if (control && control->cancel.load()) {
+      cancelled = true;
+      return false;
+    }
+    ++c.fixed_solutions;
+    if (control) control->solutions_examined.store(c.fixed_solutions);
+    const int64_t sink_start = now_ns();
+    build_model(target, parts, s, job.regrasp, &model);
+    const SolutionModel& m = model;
+    // Without the push allowed by the robot, the with-push figure is the no-push one.
+    Verdict v = verdict(m, M, robot.allow_last_push, &os);
+    Pads pads = pad_offsets(m.touch_x, m.touch_y);
+    c.pad_cycle += pads.cycle;
+    c.put_graspable_no_push += v.no_push >= kGraspable;
+    c.put_graspable_with_push += v.with_push >= kGraspable;
+    if (!pads.cycle) {
+      for (int k = 0; k <= M; ++k) c.assemblable[k] += v.with_push >= kGraspable + 1 + M - k;
+    }
+    ++c.failures[static_cast<int>(classify(v, pads.cycle))];
+    c.ordering_seconds += (now_ns() - sink_start) * 1e-9;
+    return true;
+  };
+  c.regrasp_seconds = (now_ns() - start) * 1e-9;
+  SolveStats ss = solve(target, parts, SolveMode::all, so, &solve_control, sink);
+  c.solver_nodes = ss.nodes;
+  c.nodes = os.states;
+  c.entries_tried = os.entries_tried;
+  c.cancelled = cancelled;
+  c.seconds = (now_ns() - start) * 1e-9;
+  if (control) control->stage.store(4);
+  return c;
+}
+
+}  // namespace somaplan

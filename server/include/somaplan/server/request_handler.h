@@ -1,0 +1,64 @@
+// The request handler: routes a plain api::Request to its handler (the route table is
+// api/routes.h), calls the engine, and answers a plain api::Response. Stateless between
+// requests apart from counters; every decision about jobs is the engine's. It knows no sockets:
+// the listener (http_listener.h) feeds it.
+//
+// Cross-cutting rules, applied here once for every route:
+// - Auth: with a token configured, a mutating request (POST, PUT, PATCH, DELETE) needs
+//   "Authorization: Bearer <token>" (compared in constant time); with auth_reads, so do reads
+//   (except /healthz, /readyz and /metrics, which probes must reach). 401 otherwise.
+// - CORS: every answer carries Access-Control-Allow-Origin; OPTIONS answers a preflight (204).
+// - A known path with the wrong method: 405 with Allow. Unknown path: 404, or the dashboard's
+//   static files for GET outside /v1.
+#pragma once
+
+#include <atomic>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "somaplan/api/http.h"
+#include "somaplan/api/routes.h"
+#include "somaplan/server/engine.h"
+
+namespace somaplan::server {
+
+struct HandlerConfig {
+  std::string token;        // "" = no auth
+  bool auth_reads = false;  // reads need the token too
+  std::string cors_origin = "*";
+  std::string dashboard_dir;       // static files served from "/"; "" or missing = a notice page
+  size_t body_limit = 256 * 1024;  // the planner reads at most kMaxInputBytes of JSON
+  std::string version = "0.1.0";
+};
+
+class RequestHandler {
+ public:
+  RequestHandler(Engine& engine, HandlerConfig config);
+
+  api::Response handle(const api::Request& req);
+
+  // Shutting down: new jobs and /readyz answer 503.
+  void set_draining(bool v) { draining_ = v; }
+  bool draining() const { return draining_.load(); }
+
+  // Called by the listener for answers it gives itself (413, 431, 408, 400 on a bad message).
+  void count_response(int status);
+  std::map<int, uint64_t> response_counts() const;
+  double uptime_s() const;
+  Engine& engine() { return engine_; }
+  const HandlerConfig& config() const { return config_; }
+
+ private:
+  api::Response dispatch(const api::Request& req);
+
+  Engine& engine_;
+  HandlerConfig config_;
+  std::atomic<bool> draining_{false};
+  double started_at_;
+  mutable std::mutex counts_mutex_;
+  std::map<int, uint64_t> responses_by_status_;
+};
+
+}  // namespace somaplan::server

@@ -1,0 +1,492 @@
+#include "somaplan/server/request_handler.h"
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include "somaplan/api/error.h"
+#include "somaplan/api/job_request.h"
+#include "somaplan/api/query.h"
+#include "somaplan/api/sha256.h"
+#include "somaplan/api/static_files.h"
+#include "somaplan/api/views.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/plan/plan_json.h"
+#include "somaplan/val2/val2.h"
+
+namespace somaplan::server {
+namespace {
+
+using nlohmann::json;
+using storage::JobRecord;
+using namespace api;  // the API's language: Request, Response, ApiError, views, queries
+using Params = PathParams;
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Compares every byte whatever the first difference, so the time taken says nothing about how
+// much of a guessed token was right.
+bool constant_time_equal(const std::string& a, const std::string& b) {
+  unsigned char diff = a.size() == b.size() ? 0 : 1;
+  const size_t n = std::max(a.size(), b.size());
+  for (size_t i = 0; i < n; ++i) {
+    const unsigned char x = i < a.size() ? a[i] : 0, y = i < b.size() ? b[i] : 0;
+    diff |= x ^ y;
+  }
+  return diff == 0;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t rank = static_cast<size_t>(std::ceil(q * v.size()));
+  return v[std::clamp<size_t>(rank, 1, v.size()) - 1];
+}
+
+// ---- handlers --------------------------------------------------------------------------------
+
+struct Ctx {
+  RequestHandler& api;
+  Engine& engine;
+  const HandlerConfig& config;
+};
+
+Response post_job(Ctx& c, const Request& req, const Params&) {
+  if (c.api.draining() || !c.engine.accepting())
+    throw ApiError(503, "shutting_down", "the daemon is shutting down and takes no new jobs",
+                   json::object(), {{"Retry-After", "5"}});
+  const std::string type = lower(req.header("content-type"));
+  if (type.rfind("application/json", 0) != 0)
+    throw ApiError(415, "unsupported_media_type",
+                   "the body must be JSON: send Content-Type: application/json",
+                   {{"content_type", req.header("content-type")}});
+  if (req.body.size() > c.config.body_limit)
+    throw ApiError(413, "body_too_large",
+                   "the body exceeds " + std::to_string(c.config.body_limit) + " bytes");
+  const std::string idem = req.header("idempotency-key");
+  if (idem.size() > 200)
+    throw ApiError(400, "bad_idempotency_key", "Idempotency-Key is longer than 200 characters");
+
+  const api::JobSpec spec = parse_job_request(req.body);
+  const std::string body_hash = api::sha256_hex(api::spec_to_json(spec).dump());
+  const SubmitResult r = c.engine.submit(spec, idem, body_hash);
+
+  int status = 200;
+  const char* disposition = "";
+  switch (r.status) {
+    case SubmitStatus::created:
+      status = 202, disposition = "created";
+      break;
+    case SubmitStatus::cached:
+      status = 200, disposition = "cached";
+      break;
+    case SubmitStatus::existing:
+      status = 200, disposition = "existing";
+      break;
+    case SubmitStatus::idempotent_replay:
+      status = 200, disposition = "idempotent_replay";
+      break;
+    case SubmitStatus::idempotent_conflict:
+      throw ApiError(409, "idempotency_conflict",
+                     "this Idempotency-Key was used with a different request",
+                     {{"job_id", r.job.id}});
+    case SubmitStatus::queue_full:
+      throw ApiError(429, "queue_full",
+                     "the job queue is full (" + std::to_string(c.engine.config().max_queued) +
+                         " queued); retry later",
+                     json::object(), {{"Retry-After", "2"}});
+    case SubmitStatus::draining:
+      throw ApiError(503, "shutting_down", "the daemon is shutting down and takes no new jobs",
+                     json::object(), {{"Retry-After", "5"}});
+  }
+  const auto plans = c.engine.store().plans_of_job(r.job.id);
+  json body = job_view(r.job, &plans, unix_now());
+  body["disposition"] = disposition;
+  Response resp = json_response(status, body);
+  resp.headers.emplace_back("Location", "/v1/jobs/" + r.job.id);
+  return resp;
+}
+
+Response list_jobs(Ctx& c, const Request& req, const Params&) {
+  storage::JobFilter f;
+  if (auto it = req.query.find("state"); it != req.query.end()) {
+    if (!storage::is_known_state(it->second))
+      throw ApiError(400, "bad_query",
+                     "state must be one of queued, running, succeeded, no_plan, bored, failed, "
+                     "cancelled",
+                     {{"where", "state"}});
+    f.state = it->second;
+  }
+  f.limit = page_limit(req);
+  f.after_seq = page_cursor(req);
+  const auto jobs = c.engine.store().jobs(f);
+  json list = json::array();
+  for (const auto& j : jobs) list.push_back(job_view(j, nullptr, unix_now()));
+  return json_response(
+      200,
+      {{"jobs", list},
+       {"next_cursor", next_cursor(jobs.empty() ? 0 : jobs.back().seq, jobs.size(), f.limit)}});
+}
+
+JobRecord find_job(Ctx& c, const std::string& id) {
+  std::optional<JobRecord> j;
+  if (is_hex_id(id, "j_")) j = c.engine.store().job(id);
+  if (!j) throw ApiError(404, "job_not_found", "no job with id \"" + id + "\"", {{"id", id}});
+  return *j;
+}
+
+Response get_job(Ctx& c, const Request&, const Params& p) {
+  const JobRecord j = find_job(c, p.at("id"));
+  const auto plans = c.engine.store().plans_of_job(j.id);
+  return json_response(200, job_view(j, &plans, unix_now()));
+}
+
+Response delete_job(Ctx& c, const Request&, const Params& p) {
+  const JobRecord j = find_job(c, p.at("id"));
+  const auto out = c.engine.cancel(j.id);
+  switch (out.kind) {
+    case storage::CancelKind::not_found:
+      throw ApiError(404, "job_not_found", "no job with id \"" + j.id + "\"", {{"id", j.id}});
+    case storage::CancelKind::finished:
+      throw ApiError(409, "job_finished",
+                     "job " + j.id + " has already finished (" + out.job.state + ")",
+                     {{"id", j.id}, {"state", out.job.state}});
+    case storage::CancelKind::cancelled:
+      return json_response(200, job_view(out.job, nullptr, unix_now()));
+    case storage::CancelKind::requested:
+      return json_response(202, job_view(out.job, nullptr, unix_now()));
+  }
+  return json_response(500, json::object());
+}
+
+std::string checked_shape_hash(const Params& p) {
+  const std::string& h = p.at("hash");
+  if (!is_shape_hash(h))
+    throw ApiError(400, "bad_shape_hash", "a shape hash is 64 lower-case hex digits (SHA-256)",
+                   {{"where", "hash"}, {"hash", h}});
+  return h;
+}
+
+Response shape_plans(Ctx& c, const Request& req, const Params& p) {
+  const std::string h = checked_shape_hash(p);
+  const int limit = page_limit(req);
+  const auto plans = c.engine.store().plans_of_shape(h, page_cursor(req), limit);
+  json list = json::array();
+  for (const auto& plan : plans) list.push_back(plan_summary(plan));
+  return json_response(
+      200,
+      {{"shape_hash", h},
+       {"plans", list},
+       {"next_cursor", next_cursor(plans.empty() ? 0 : plans.back().seq, plans.size(), limit)}});
+}
+
+Response shape_solutions(Ctx& c, const Request& req, const Params& p) {
+  const std::string h = checked_shape_hash(p);
+  const int limit = page_limit(req);
+  const auto sols = c.engine.store().solutions_of_shape(h, page_cursor(req), limit);
+  json list = json::array();
+  for (const auto& s : sols)
+    list.push_back({{"id", s.seq},
+                    {"job_id", s.job_id},
+                    {"plan_id", s.plan_id},
+                    {"parts", json::parse(s.cells_json)}});
+  return json_response(
+      200, {{"shape_hash", h},
+            {"frame", "canonical"},
+            {"solutions", list},
+            {"next_cursor", next_cursor(sols.empty() ? 0 : sols.back().seq, sols.size(), limit)}});
+}
+
+storage::PlanRecord find_plan(Ctx& c, const std::string& id) {
+  std::optional<storage::PlanRecord> plan;
+  if (is_hex_id(id, "p_")) plan = c.engine.store().plan(id);
+  if (!plan) throw ApiError(404, "plan_not_found", "no plan with id \"" + id + "\"", {{"id", id}});
+  return *plan;
+}
+
+Response get_plan(Ctx& c, const Request&, const Params& p) {
+  const auto plan = find_plan(c, p.at("id"));
+  Response r;
+  r.body = plan.plan_json;
+  r.headers.emplace_back("X-Somaplan-Job", plan.job_id);
+  return r;
+}
+
+Response get_val2(Ctx& c, const Request& req, const Params& p) {
+  const auto plan = find_plan(c, p.at("id"));
+  std::string format = "program";
+  if (auto it = req.query.find("format"); it != req.query.end()) format = it->second;
+  if (format != "program" && format != "module")
+    throw ApiError(400, "bad_query", "format must be \"program\" or \"module\"",
+                   {{"where", "format"}});
+  const Plan parsed = plan_from_json(json::parse(plan.plan_json));
+  Response r;
+  try {
+    r.body = val2_for_plan(parsed, parsed.robot, format == "module");
+  } catch (const InputError& e) {
+    // The plan is valid but this robot's wrist cannot execute it as stated.
+    throw ApiError(422, e.code(), e.what(), {{"where", e.where()}, {"plan_id", plan.id}});
+  }
+  r.content_type = "text/plain; charset=utf-8";
+  if (format == "module") {
+    r.content_type = "application/octet-stream";
+    r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + plan.id + ".v2\"");
+  }
+  r.headers.emplace_back("X-Somaplan-Job", plan.job_id);
+  // The controller-side client checks what it streams to the robot against this digest.
+  r.headers.emplace_back("X-Content-SHA256", api::sha256_hex(r.body));
+  return r;
+}
+
+Response get_stats(Ctx& c, const Request&, const Params&) {
+  auto& store = c.engine.store();
+  const auto& k = c.engine.counters();
+  json by_state = json::object();
+  for (const char* s : {storage::kQueued, storage::kRunning, storage::kSucceeded, storage::kNoPlan,
+                        storage::kBored, storage::kFailed, storage::kCancelled})
+    by_state[s] = 0;
+  for (const auto& [state, n] : store.count_by_state()) by_state[state] = n;
+  const auto secs = store.recent_plan_seconds(1000);
+  json http = json::object();
+  for (const auto& [status, n] : c.api.response_counts()) http[std::to_string(status)] = n;
+  return json_response(200, {{"jobs", by_state},
+                             {"queue_depth", by_state[storage::kQueued]},
+                             {"running", c.engine.running_jobs()},
+                             {"workers", c.engine.config().workers},
+                             {"plan_seconds",
+                              {{"p50", percentile(secs, 0.5)},
+                               {"p95", percentile(secs, 0.95)},
+                               {"samples", secs.size()}}},
+                             {"cache",
+                              {{"hits", k.cache_hits.load()},
+                               {"dedup_hits", k.dedup_hits.load()},
+                               {"rejected_moved_plans", k.cache_rejects.load()},
+                               {"answered_jobs_total", store.count_cache_answered()}}},
+                             {"planner",
+                              {{"runs", k.planner_runs.load()},
+                               {"solutions_examined", k.solutions_examined.load()},
+                               {"plans_found", k.plans_found.load()},
+                               {"failures", k.failures.load()},
+                               {"requeued", k.requeued.load()}}},
+                             {"http", {{"responses", http}}},
+                             {"uptime_s", c.api.uptime_s()},
+                             {"draining", c.api.draining()}});
+}
+
+Response get_healthz(Ctx&, const Request&, const Params&) {
+  return json_response(200, {{"status", "ok"}});
+}
+
+Response get_readyz(Ctx& c, const Request&, const Params&) {
+  if (c.api.draining() || !c.engine.accepting())
+    throw ApiError(503, "shutting_down", "the daemon is shutting down", json::object(),
+                   {{"Retry-After", "5"}});
+  if (!c.engine.workers_running()) throw ApiError(503, "not_ready", "no worker is running");
+  try {
+    c.engine.store().schema_version();
+  } catch (const std::exception& e) {
+    throw ApiError(503, "not_ready", std::string("the database does not answer: ") + e.what());
+  }
+  return json_response(200, {{"status", "ready"}, {"workers", c.engine.config().workers}});
+}
+
+Response get_metrics(Ctx& c, const Request&, const Params&) {
+  auto& store = c.engine.store();
+  const auto& k = c.engine.counters();
+  std::ostringstream m;
+  auto family = [&](const char* name, const char* type, const char* help) {
+    m << "# HELP " << name << ' ' << help << "\n# TYPE " << name << ' ' << type << '\n';
+  };
+  family("somaplan_jobs", "gauge", "Jobs in the store by state.");
+  std::map<std::string, int64_t> states;
+  for (const char* s : {storage::kQueued, storage::kRunning, storage::kSucceeded, storage::kNoPlan,
+                        storage::kBored, storage::kFailed, storage::kCancelled})
+    states[s] = 0;
+  for (const auto& [state, n] : store.count_by_state()) states[state] = n;
+  for (const auto& [state, n] : states)
+    m << "somaplan_jobs{state=\"" << state << "\"} " << n << '\n';
+  family("somaplan_queue_depth", "gauge", "Jobs waiting for a worker.");
+  m << "somaplan_queue_depth " << states[storage::kQueued] << '\n';
+  family("somaplan_running_jobs", "gauge", "Jobs being planned by this daemon.");
+  m << "somaplan_running_jobs " << c.engine.running_jobs() << '\n';
+  family("somaplan_workers", "gauge", "Planning worker threads.");
+  m << "somaplan_workers " << c.engine.config().workers << '\n';
+  const std::pair<const char*, uint64_t> counters[] = {
+      {"somaplan_jobs_submitted_total", k.submitted.load()},
+      {"somaplan_cache_hits_total", k.cache_hits.load()},
+      {"somaplan_dedup_hits_total", k.dedup_hits.load()},
+      {"somaplan_planner_runs_total", k.planner_runs.load()},
+      {"somaplan_solutions_examined_total", k.solutions_examined.load()},
+      {"somaplan_plans_found_total", k.plans_found.load()},
+      {"somaplan_job_failures_total", k.failures.load()},
+      {"somaplan_jobs_requeued_total", k.requeued.load()},
+  };
+  for (const auto& [name, v] : counters) {
+    family(name, "counter", "Since this daemon started.");
+    m << name << ' ' << v << '\n';
+  }
+  const auto secs = store.recent_plan_seconds(1000);
+  family("somaplan_plan_seconds", "summary", "Planning time of the last 1000 planned jobs.");
+  m << "somaplan_plan_seconds{quantile=\"0.5\"} " << percentile(secs, 0.5) << '\n';
+  m << "somaplan_plan_seconds{quantile=\"0.95\"} " << percentile(secs, 0.95) << '\n';
+  double sum = 0;
+  for (double s : secs) sum += s;
+  m << "somaplan_plan_seconds_sum " << sum << '\n';
+  m << "somaplan_plan_seconds_count " << secs.size() << '\n';
+  family("somaplan_http_responses_total", "counter", "HTTP responses by status code.");
+  for (const auto& [status, n] : c.api.response_counts())
+    m << "somaplan_http_responses_total{code=\"" << status << "\"} " << n << '\n';
+  family("somaplan_uptime_seconds", "gauge", "Seconds since the daemon started.");
+  m << "somaplan_uptime_seconds " << c.api.uptime_s() << '\n';
+  Response r;
+  r.content_type = "text/plain; version=0.0.4; charset=utf-8";
+  r.body = m.str();
+  return r;
+}
+
+// ---- routing ---------------------------------------------------------------------------------
+
+using Handler = Response (*)(Ctx&, const Request&, const Params&);
+
+// The handler of each route of api::routes(), by RouteId.
+Handler handler_of(RouteId id) {
+  switch (id) {
+    case RouteId::post_job:
+      return post_job;
+    case RouteId::list_jobs:
+      return list_jobs;
+    case RouteId::get_job:
+      return get_job;
+    case RouteId::delete_job:
+      return delete_job;
+    case RouteId::shape_plans:
+      return shape_plans;
+    case RouteId::shape_solutions:
+      return shape_solutions;
+    case RouteId::get_plan:
+      return get_plan;
+    case RouteId::get_val2:
+      return get_val2;
+    case RouteId::get_stats:
+      return get_stats;
+    case RouteId::healthz:
+      return get_healthz;
+    case RouteId::readyz:
+      return get_readyz;
+    case RouteId::metrics:
+      return get_metrics;
+  }
+  return nullptr;
+}
+
+bool mutating(const std::string& method) {
+  return method == "POST" || method == "PUT" || method == "PATCH" || method == "DELETE";
+}
+
+}  // namespace
+
+RequestHandler::RequestHandler(Engine& engine, HandlerConfig config)
+    : engine_(engine), config_(std::move(config)), started_at_(unix_now()) {}
+
+void RequestHandler::count_response(int status) {
+  std::lock_guard<std::mutex> lock(counts_mutex_);
+  ++responses_by_status_[status];
+}
+
+std::map<int, uint64_t> RequestHandler::response_counts() const {
+  std::lock_guard<std::mutex> lock(counts_mutex_);
+  return responses_by_status_;
+}
+
+double RequestHandler::uptime_s() const {
+  return unix_now() - started_at_;
+}
+
+Response RequestHandler::handle(const Request& req) {
+  Response r;
+  try {
+    r = dispatch(req);
+  } catch (const ApiError& e) {
+    r = error_response(e);
+  } catch (const InputError& e) {
+    r = error_response(400, e.code(), e.what(), {{"where", e.where()}});
+  } catch (const std::exception& e) {
+    spdlog::error("{} {}: internal error: {}", req.method, req.path, e.what());
+    r = error_response(500, "internal", "internal error; the daemon log has the details");
+  }
+  r.headers.emplace_back("Access-Control-Allow-Origin", config_.cors_origin);
+  r.headers.emplace_back("Access-Control-Expose-Headers", "Location, Retry-After, X-Somaplan-Job");
+  if (config_.cors_origin != "*") r.headers.emplace_back("Vary", "Origin");
+  count_response(r.status);
+  return r;
+}
+
+Response RequestHandler::dispatch(const Request& req) {
+  Ctx ctx{*this, engine_, config_};
+  const auto segments = split_path(req.path);
+  std::vector<std::string> allowed;
+  const RouteInfo* found = nullptr;
+  Params params;
+  for (const RouteInfo& r : routes()) {
+    Params p;
+    if (!match_route(r.pattern, segments, p)) continue;
+    allowed.push_back(r.method);
+    if (req.method == r.method || (req.method == "HEAD" && std::string(r.method) == "GET")) {
+      found = &r;
+      params = std::move(p);
+    }
+  }
+  if (req.method == "OPTIONS") {
+    Response r;
+    r.status = 204;
+    r.content_type.clear();
+    std::string methods = "OPTIONS";
+    for (const auto& m : allowed) methods += ", " + m;
+    if (allowed.empty()) methods += ", GET";
+    r.headers.emplace_back("Allow", methods);
+    r.headers.emplace_back("Access-Control-Allow-Methods", methods);
+    r.headers.emplace_back("Access-Control-Allow-Headers",
+                           "Authorization, Content-Type, Idempotency-Key");
+    r.headers.emplace_back("Access-Control-Max-Age", "600");
+    return r;
+  }
+  if (!found) {
+    if (!allowed.empty()) {
+      std::string allow;
+      for (const auto& m : allowed) allow += (allow.empty() ? "" : ", ") + m;
+      throw ApiError(405, "method_not_allowed", req.method + " is not allowed on " + req.path,
+                     {{"allow", allowed}}, {{"Allow", allow}});
+    }
+    const bool api_path = req.path == "/v1" || req.path.rfind("/v1/", 0) == 0;
+    if (api_path || (req.method != "GET" && req.method != "HEAD"))
+      throw ApiError(
+          api_path ? 404 : 405, api_path ? "not_found" : "method_not_allowed",
+          api_path ? "no such endpoint: " + req.path
+                   : req.method + " is not allowed on static files",
+          json::object(),
+          api_path ? std::vector<std::pair<std::string, std::string>>{}
+                   : std::vector<std::pair<std::string, std::string>>{{"Allow", "GET, HEAD"}});
+    // The dashboard's files stay open even with auth_reads: the page asks for the token and
+    // sends it on its API calls.
+    return serve_static(config_.dashboard_dir, req.path);
+  }
+  const bool needs_token =
+      !config_.token.empty() && (mutating(req.method) || (config_.auth_reads && !found->probe));
+  if (needs_token) {
+    const std::string auth = req.header("authorization");
+    const std::string prefix = "Bearer ";
+    if (auth.size() <= prefix.size() || lower(auth.substr(0, prefix.size())) != "bearer " ||
+        !constant_time_equal(auth.substr(prefix.size()), config_.token))
+      throw ApiError(401, "unauthorized", "this request needs Authorization: Bearer <token>",
+                     json::object(), {{"WWW-Authenticate", "Bearer realm=\"somaplan\""}});
+  }
+  return handler_of(found->id)(ctx, req, params);
+}
+
+}  // namespace somaplan::server
