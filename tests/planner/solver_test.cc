@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <map>
 #include <mutex>
 #include <random>
 #include <set>
+#include <string>
 
 #include "somaplan/core/errors.h"
 #include "somaplan/geometry/parts.h"
@@ -31,7 +33,9 @@ SolverOptions one_thread() {
 TEST(Solver, CubeHas11520FixedSolutions) {
   const SolveStats st = solve(box(3, 3, 3), soma_parts(), SolveMode::count, {}, nullptr, {});
   EXPECT_EQ(st.solutions, 11520u);
-  EXPECT_GT(st.nodes, st.solutions);
+  // Orbit expansion reports each of the 240 classes' images from one leaf, so the search has
+  // at least one node per class (the live search needs fewer nodes than there are solutions).
+  EXPECT_GT(st.nodes, 240u);
 }
 
 TEST(Solver, CubeHas240DistinctSolutions) {
@@ -243,6 +247,156 @@ TEST(Solver, RepeatedPartsAreNotToldApart) {
                         {"b", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}}};
   EXPECT_EQ(solve(box(3, 2, 1), vees, SolveMode::count, {}, nullptr, {}).solutions, 2u);
   EXPECT_EQ(solve(box(3, 2, 1), vees, SolveMode::distinct, {}, nullptr, {}).solutions, 1u);
+}
+
+// ---- The live search (issue 13) against the source's search ----------------------------
+
+// Every combination of the live search's techniques gives the cube's counts.
+TEST(Solver, EveryLiveTechniqueKeepsTheCount) {
+  for (int mask = 0; mask < 64; ++mask) {
+    SolverOptions o;
+    o.fewest_live_options = mask & 1;
+    o.branch_on_parts = mask & 2;
+    o.simd = mask & 4;
+    o.one_word_fast_path = mask & 8;
+    o.check_walled_off_regions = mask & 16;
+    o.threads = mask & 32 ? 2 : 1;
+    EXPECT_EQ(solve(box(3, 3, 3), soma_parts(), SolveMode::count, o, nullptr, {}).solutions, 11520u)
+        << mask;
+    EXPECT_EQ(solve(box(3, 3, 3), soma_parts(), SolveMode::distinct, o, nullptr, {}).solutions,
+              240u)
+        << mask;
+    o.expand_orbits = false;
+    EXPECT_EQ(solve(box(3, 3, 3), soma_parts(), SolveMode::count, o, nullptr, {}).solutions, 11520u)
+        << mask;
+  }
+}
+
+// The AVX2 narrowing and the scalar loop build the same lists, so the whole search is the same
+// work, node for node (where the CPU has no AVX2 both runs are scalar and this holds trivially).
+TEST(Solver, SimdAndScalarSearchTheSameTree) {
+  for (const char* mode : {"count", "distinct"}) {
+    SolverOptions a = one_thread(), b = one_thread();
+    a.expand_orbits = b.expand_orbits = false;
+    b.simd = false;
+    const SolveMode m = std::string(mode) == "count" ? SolveMode::count : SolveMode::distinct;
+    const SolveStats sa = solve(box(3, 3, 3), soma_parts(), m, a, nullptr, {});
+    const SolveStats sb = solve(box(3, 3, 3), soma_parts(), m, b, nullptr, {});
+    EXPECT_FALSE(sb.simd_used);
+    EXPECT_EQ(sa.solutions, sb.solutions) << mode;
+    EXPECT_EQ(sa.nodes, sb.nodes) << mode;
+    EXPECT_EQ(sa.placements_tried, sb.placements_tried) << mode;
+    EXPECT_EQ(sa.dead_cells, sb.dead_cells) << mode;
+    EXPECT_EQ(sa.dead_parts, sb.dead_parts) << mode;
+  }
+}
+
+// The live search cuts dead children before they exist: far fewer nodes than the source's
+// search, and it branches on parts somewhere.
+TEST(Solver, LiveSearchCutsBeforeTheNode) {
+  SolverOptions live = one_thread(), old = source_search_options();
+  live.expand_orbits = old.expand_orbits = false;
+  old.threads = 1;
+  const SolveStats a = solve(box(3, 3, 3), soma_parts(), SolveMode::count, live, nullptr, {});
+  const SolveStats b = solve(box(3, 3, 3), soma_parts(), SolveMode::count, old, nullptr, {});
+  EXPECT_EQ(a.solutions, b.solutions);
+  EXPECT_LT(a.nodes * 2, b.nodes);
+  EXPECT_GT(a.dead_cells + a.dead_parts, 0u);
+  EXPECT_EQ(b.dead_cells + b.dead_parts, 0u);  // the source's search has no such cut
+}
+
+// With the static order, the live search reports the solutions in the source's order: the
+// assembly planner's plan ranking breaks ties by that order, so plans stay what they were.
+TEST(Solver, StaticOrderKeepsTheSourcesSolutionOrder) {
+  const Shape cube = box(3, 3, 3);
+  const PartSet parts = soma_parts();
+  auto sequence = [&](SolverOptions o) {
+    o.threads = 1;
+    o.expand_orbits = false;
+    std::vector<std::vector<int>> keys;
+    solve(cube, parts, SolveMode::all, o, nullptr, [&](const Solution& s) {
+      keys.push_back(solution_key(s, cube, parts));
+      return true;
+    });
+    return keys;
+  };
+  SolverOptions live;
+  live.fewest_live_options = false;
+  const auto a = sequence(live);
+  const auto b = sequence(source_search_options());
+  ASSERT_EQ(a.size(), 11520u);
+  EXPECT_TRUE(a == b);
+}
+
+// Repeated parts exercise branching on a part with copies (placed in increasing order so each
+// set of placements is found once): the oracle labels copies apart, so it counts each solution
+// once per permutation of identical copies.
+TEST(Solver, RepeatedPartsAgreeWithBruteForce) {
+  const PartSet soma = soma_parts();
+  std::mt19937 rng(20261215);
+  int solvable = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    PartSet parts;
+    std::map<int, int> copies;
+    const int k = 3 + static_cast<int>(rng() % 2);
+    int vol = 0;
+    for (int i = 0; i < k; ++i) {
+      const int p = static_cast<int>(rng() % 3);  // vee, ell, tee: repeats are likely
+      parts.push_back(soma[p]);
+      parts.back().name += std::to_string(i);
+      ++copies[p];
+      vol += static_cast<int>(soma[p].cells.size());
+    }
+    Cells shape = {{1, 1, 0}};
+    while (static_cast<int>(shape.size()) < vol) {
+      const Cell from = shape[rng() % shape.size()];
+      static constexpr Cell d[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                    {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+      const Cell c = from + d[rng() % 6];
+      if (c.x < 0 || c.y < 0 || c.z < 0 || c.x > 3 || c.y > 3 || c.z > 1) continue;
+      if (std::find(shape.begin(), shape.end(), c) == shape.end()) shape.push_back(c);
+    }
+    shape = sorted(shape);
+    uint64_t perms = 1;
+    for (auto [p, n] : copies)
+      for (int i = 2; i <= n; ++i) perms *= i;
+    const uint64_t labelled = brute_force_count(shape, parts);
+    ASSERT_EQ(labelled % perms, 0u);
+    solvable += labelled > 0;
+    for (int mask = 0; mask < 4; ++mask) {
+      SolverOptions o = one_thread();
+      o.fewest_live_options = mask & 1;
+      o.threads = mask & 2 ? 2 : 1;
+      EXPECT_EQ(solve({"random", shape}, parts, SolveMode::count, o, nullptr, {}).solutions,
+                labelled / perms)
+          << "trial " << trial << " mask " << mask;
+    }
+    EXPECT_EQ(
+        solve({"random", shape}, parts, SolveMode::count, source_search_options(), nullptr, {})
+            .solutions,
+        labelled / perms)
+        << "trial " << trial << " source";
+  }
+  EXPECT_GT(solvable, 5);
+}
+
+// A sink allowed to run concurrently sees every solution once, from more than one thread's
+// share of the work; the progress counters end at the split's total.
+TEST(Solver, ConcurrentSinkAndTaskProgress) {
+  SolverOptions o;
+  o.threads = 2;
+  o.concurrent_sink = true;
+  std::atomic<uint64_t> seen{0};
+  SolveControl control;
+  const SolveStats st =
+      solve(box(3, 3, 3), soma_parts(), SolveMode::all, o, &control, [&](const Solution&) {
+        seen.fetch_add(1);
+        return true;
+      });
+  EXPECT_EQ(seen.load(), 11520u);
+  EXPECT_GT(st.tasks, 1u);
+  EXPECT_EQ(control.tasks_total.load(), st.tasks);
+  EXPECT_EQ(control.tasks_done.load(), st.tasks);
 }
 
 TEST(Solver, BadInputIsAnInputError) {

@@ -67,6 +67,14 @@ struct Bitmask {
     for (int k = 0; k < W; ++k) r.w[k] = w[k] & ~o.w[k];
     return r;
   }
+  // This mask when keep, else the empty one, without a branch: the live-list narrowing runs it
+  // for every placement, and whether a placement fits is not predictable.
+  Bitmask kept_if(bool keep) const {
+    const uint64_t all = uint64_t{0} - static_cast<uint64_t>(keep);
+    Bitmask r;
+    for (int k = 0; k < W; ++k) r.w[k] = w[k] & all;
+    return r;
+  }
   friend bool operator==(const Bitmask&, const Bitmask&) = default;
   friend auto operator<=>(const Bitmask& a, const Bitmask& b) {
     for (int k = W - 1; k >= 0; --k) {

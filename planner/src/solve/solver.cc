@@ -1,18 +1,26 @@
 // The general solution finder (solver.h).
 //
 // Search state, explicit and small (one per thread): the board `occupied` (a bitmask of filled
-// cubicles), `remaining[k]` parts of each kind still to place, and the stack of placements made.
-// A node fills the lowest-numbered empty cubicle with each placement anchored there whose kind is
-// still available and whose cubicles are empty. Work is counted in nodes (placements made) and
-// mems (placement-fit tests).
+// cubicles), `remaining[k]` parts of each kind still to place, `floor[k]` (placements of kind k
+// below it are excluded: see branching on a part), the stack of placements made, and per depth
+// the live list (Level). Two cores share everything else (tasks, leaves, orbits):
+//  - the live search (dfs_live): a node's live list is its parent's narrowed by the placement
+//    just made (narrow); a child with a dead cubicle or a dead part is cut before it exists;
+//    the node branches on the item with the fewest live options (choose);
+//  - the source's search (dfs): fill the lowest-numbered empty cubicle with each placement
+//    anchored there whose kind is still available and whose cubicles are empty, then cut by the
+//    walled-off region check.
+// Work is counted in nodes (states entered) and mems (placement-fit tests).
 #include <algorithm>
 #include <bitset>
 #include <cassert>
 #include <chrono>
 #include <mutex>
+#include <numeric>
 #include <thread>
 
 #include "bitmask.h"
+#include "narrow.h"
 #include "placements.h"
 #include "somaplan/core/errors.h"
 #include "somaplan/solve/solver.h"
@@ -35,6 +43,7 @@ struct Task {
   std::vector<int> prefix;
   std::vector<int> stabilizer;   // indices into Expansion::symmetries; empty = no leaf check
   bool regions_checked = false;  // its last placement passed the walled-off region check
+  std::vector<uint32_t> floor;   // live search: per kind, see Worker::floor; empty = all zero
 };
 
 template <int W>
@@ -81,6 +90,32 @@ class Search {
     for (int b = 0; b < ex.n; ++b) {
       for (int c : ex.neighbours[b]) neighbours_[b].set(c);
     }
+    // The cubicles around each placement, and the smallest part: a sealed-in pocket next to a
+    // placement that is smaller than every part can never be filled.
+    halo_.resize(masks_.size());
+    for (size_t id = 0; id < masks_.size(); ++id) {
+      for (int b : ex.placements[id].bits) halo_[id] |= neighbours_[b];
+      halo_[id] = halo_[id].and_not(masks_[id]);
+    }
+    smallest_part_ = ex.n;
+    for (const detail::Kind& k : ex.kinds) smallest_part_ = std::min(smallest_part_, k.size);
+    live_ = options.live_placements;
+    fewest_ = live_ && options.fewest_live_options;
+    simd_ = live_ && W == 1 && options.simd && detail::avx2_available();
+    if (live_) {
+      // The root's live list: every placement, grouped by kind, ascending ids within a kind (so
+      // the placements anchored at one cubicle keep the source's kind-then-orientation order).
+      std::vector<uint32_t> ids(ex.placements.size());
+      std::iota(ids.begin(), ids.end(), 0u);
+      std::stable_sort(ids.begin(), ids.end(), [&](uint32_t a, uint32_t b) {
+        return ex.placements[a].kind < ex.placements[b].kind;
+      });
+      root_.ids = ids;
+      for (uint32_t id : ids) root_.masks.push_back(masks_[id]);
+      root_.begin.assign(kinds + 1, 0);
+      for (uint32_t id : ids) ++root_.begin[ex.placements[id].kind + 1];
+      for (int k = 0; k < kinds; ++k) root_.begin[k + 1] += root_.begin[k];
+    }
   }
 
   SolveStats run() {
@@ -90,10 +125,19 @@ class Search {
     if (mode_ == SolveMode::first) threads = 1;
     threads = std::min<int>(threads, static_cast<int>(tasks.size()));
     std::atomic<size_t> next{0};
-    std::vector<Worker> workers(std::max(threads, 1), Worker(ex_));
+    std::vector<Worker> workers(std::max(threads, 1), Worker(ex_, parts_.size()));
+    stats_.tasks = tasks.size();
+    if (control_) control_->tasks_total.store(tasks.size());
     auto work = [&](Worker& w) {
       for (size_t t; (t = next.fetch_add(1)) < tasks.size() && !stop_.load();) {
-        run_task(w, tasks[t]);
+        poll(w);  // a look at the cancel flag per task, too: a small tree has few polls
+        if (stop_.load()) break;
+        if (live_) {
+          run_live_task(w, tasks[t]);
+        } else {
+          run_task(w, tasks[t]);
+        }
+        if (control_) control_->tasks_done.fetch_add(1, std::memory_order_relaxed);
       }
       poll(w);  // the last nodes' count, and the final look at the cancel flag
     };
@@ -104,38 +148,68 @@ class Search {
       for (int i = 0; i < threads; ++i) pool.emplace_back(work, std::ref(workers[i]));
       for (auto& t : pool) t.join();
     }
-    for (const Worker& w : workers) {
-      stats_.nodes += w.nodes;
-      stats_.placements_tried += w.tried;
-      stats_.region_checks += w.region_checks;
-      stats_.region_prunes += w.region_prunes;
-      stats_.solutions += w.solutions;
-    }
+    for (const Worker& w : workers) add_counts(w);
     stats_.placements = ex_.placements.size();
     stats_.rotations_removed = ex_.rotations_removed;
     stats_.sticking_up_orientations = ex_.sticking_up_orientations;
     stats_.cancelled = cancelled_.load();
+    stats_.simd_used = simd_;
     stats_.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return stats_;
   }
 
  private:
+  // A live list: placements grouped by kind (kind k is [begin[k], begin[k+1])), each with its
+  // mask beside its id so that narrowing reads one array in order. c0..c2 and sat are, once
+  // counted (count_cover), the number of live placements covering each cubicle in bit slices:
+  // c0 + 2 c1 + 4 c2, or 8 and more where sat is set.
+  struct Level {
+    std::vector<Mask> masks;
+    std::vector<uint32_t> ids;
+    std::vector<uint32_t> begin;
+    std::vector<uint32_t> children;  // for_each_child's scratch: indices of one kind's children
+    Mask c0, c1, c2, sat;
+    uint32_t size() const { return begin.back(); }
+  };
+
   // One per thread, each on its own cache lines: the counters change at every node, and two
   // workers sharing a line made two threads slower than one.
   struct alignas(64) Worker {
-    explicit Worker(const Expansion& ex)
-        : remaining(ex.kinds.size()), stack(static_cast<size_t>(ex.n) + 1, -1) {
+    Worker(const Expansion& ex, size_t parts)
+        : remaining(ex.kinds.size()),
+          floor(ex.kinds.size(), 0),
+          stack(static_cast<size_t>(ex.n) + 1, -1),
+          levels(parts + 1) {
       for (size_t k = 0; k < ex.kinds.size(); ++k) {
         remaining[k] = static_cast<int>(ex.kinds[k].members.size());
       }
+      for (Level& l : levels) l.begin.assign(ex.kinds.size() + 1, 0);
     }
     std::vector<int> remaining;  // parts left per kind
-    std::vector<int> stack;      // placement index per depth
+    // Live search, after branching on a kind with copies: placements of kind k with ids below
+    // floor[k] are excluded, so the copies are placed in increasing id order (each set of
+    // placements of the kind is then found once, by its least id).
+    std::vector<uint32_t> floor;
+    std::vector<int> stack;     // placement index per depth
+    std::vector<Level> levels;  // live search: the live list per depth
     const std::vector<int>* stabilizer = nullptr;
     uint64_t nodes = 0, tried = 0, region_checks = 0, region_prunes = 0, solutions = 0;
+    uint64_t dead_cells = 0, dead_parts = 0, part_branches = 0, sealed_pockets = 0;
     uint64_t unflushed_nodes = 0;
   };
+
+  void add_counts(const Worker& w) {
+    stats_.nodes += w.nodes;
+    stats_.placements_tried += w.tried;
+    stats_.region_checks += w.region_checks;
+    stats_.region_prunes += w.region_prunes;
+    stats_.solutions += w.solutions;
+    stats_.dead_cells += w.dead_cells;
+    stats_.dead_parts += w.dead_parts;
+    stats_.part_branches += w.part_branches;
+    stats_.sealed_pockets += w.sealed_pockets;
+  }
 
   // ---- Root tasks -------------------------------------------------------------------------
 
@@ -147,10 +221,13 @@ class Search {
       tasks.push_back({});
     }
     // Split further until both cores have enough pieces to balance (one level at a time).
-    const size_t wanted = options_.threads > 1 && mode_ != SolveMode::first ? 64 : 1;
+    const size_t wanted = options_.threads > 1 && mode_ != SolveMode::first
+                              ? static_cast<size_t>(std::max(1, options_.split_tasks))
+                              : 1;
+    if (live_) return split_live(std::move(tasks), wanted);
     for (int level = 0; level < 3 && tasks.size() < wanted; ++level) {
       std::vector<Task> deeper;
-      Worker w(ex_);
+      Worker w(ex_, parts_.size());
       for (const Task& t : tasks) {
         Mask occupied;
         replay(w, t.prefix, occupied);
@@ -211,7 +288,7 @@ class Search {
         if (!representative) continue;
         cost += static_cast<double>(stabilizer.size());
         if (stabilizer.size() == 1) stabilizer.clear();  // only the identity: no leaf check
-        reps.push_back({{static_cast<int>(id)}, std::move(stabilizer)});
+        reps.push_back({{static_cast<int>(id)}, std::move(stabilizer), false, {}});
       }
       // Work ~ (sum of stabilizer orders over representatives) / placements of the kind.
       cost /= std::max<size_t>(total, 1);
@@ -226,7 +303,7 @@ class Search {
     // No part is fixed by every symmetry: check every leaf against the whole group.
     std::vector<int> all(syms.size());
     for (size_t s = 0; s < syms.size(); ++s) all[s] = static_cast<int>(s);
-    return {Task{{}, all}};
+    return {Task{{}, all, false, {}}};
   }
 
   Mask image_of(const Mask& m, const detail::BitSymmetry& s) const {
@@ -251,6 +328,302 @@ class Search {
   void unreplay(Worker& w, const std::vector<int>& prefix) {
     for (int id : prefix) ++w.remaining[ex_.placements[id].kind];
   }
+
+  // ---- The live search --------------------------------------------------------------------
+
+  // A task's state on a fresh worker: its prefix made, its floors set, its live list narrowed
+  // from the root's. False when the state is cut (dead cubicle, dead part, walled-off region);
+  // the caller then takes the prefix back as for a live one.
+  bool enter_task(Worker& w, const Task& t, Mask& occupied) {
+    replay(w, t.prefix, occupied);
+    if (!t.floor.empty()) w.floor = t.floor;
+    const int depth = static_cast<int>(t.prefix.size());
+    if (!narrow(w, root_, w.levels[depth], occupied)) return false;
+    return !options_.check_walled_off_regions || t.regions_checked || regions_fillable(w, occupied);
+  }
+  void leave_task(Worker& w, const Task& t) {
+    unreplay(w, t.prefix);
+    std::fill(w.floor.begin(), w.floor.end(), 0u);
+  }
+
+  void run_live_task(Worker& w, const Task& t) {
+    Mask occupied;
+    w.stabilizer = t.stabilizer.empty() ? nullptr : &t.stabilizer;
+    if (enter_task(w, t, occupied)) dfs_live(w, static_cast<int>(t.prefix.size()), occupied);
+    leave_task(w, t);
+  }
+
+  // Splits tasks one level at a time, by the live search's own branching, until there are at
+  // least `wanted` (or the tree is that small): work from the search's states a few levels
+  // down, not from the root, so that the pieces are many and the threads stay balanced.
+  std::vector<Task> split_live(std::vector<Task> tasks, size_t wanted) {
+    Worker w(ex_, parts_.size());
+    for (int level = 0; level < 8 && tasks.size() < wanted; ++level) {
+      std::vector<Task> deeper;
+      bool split = false;
+      for (const Task& t : tasks) {
+        Mask occupied;
+        const int depth = static_cast<int>(t.prefix.size());
+        if (!enter_task(w, t, occupied)) {
+          leave_task(w, t);
+          continue;  // cut: no task
+        }
+        if (occupied == full_) {
+          deeper.push_back(t);  // a leaf: run as it is
+          leave_task(w, t);
+          continue;
+        }
+        ++w.nodes;  // this state is expanded here; its children are counted when they run
+        split = true;
+        for_each_child(w, depth, occupied, [&](uint32_t id, const Mask&) {
+          Task d = t;
+          d.prefix.push_back(static_cast<int>(id));
+          d.floor = w.floor;
+          d.regions_checked = true;  // for_each_child ran the check for this child
+          deeper.push_back(std::move(d));
+        });
+        leave_task(w, t);
+      }
+      tasks = std::move(deeper);
+      if (!split) break;
+    }
+    add_counts(w);  // the expanded states and the children cut while splitting
+    return tasks;
+  }
+
+  // Narrows `from` into `to` for the board `occupied` and the worker's remaining and floor:
+  // the placements that fit, of kinds with parts left, at or above their kind's floor.
+  // Returns false when the state is dead, counting why: a kind with fewer live placements than
+  // parts left (dead part), or an empty cubicle that no live placement covers (dead cubicle).
+  bool narrow(Worker& w, const Level& from, Level& to, const Mask& occupied) {
+    const int kinds = static_cast<int>(ex_.kinds.size());
+    if (to.masks.size() < from.size()) {
+      to.masks.resize(from.size());
+      to.ids.resize(from.size());
+      to.children.resize(from.size());
+    }
+    uint32_t n = 0;
+    Mask cover;
+    for (int k = 0; k < kinds; ++k) {
+      to.begin[k] = n;
+      const int left = w.remaining[k];
+      if (left == 0) continue;
+      uint32_t i = from.begin[k];
+      const uint32_t end = from.begin[k + 1];
+      if (w.floor[k] != 0) {
+        i = static_cast<uint32_t>(
+            std::lower_bound(from.ids.begin() + i, from.ids.begin() + end, w.floor[k]) -
+            from.ids.begin());
+      }
+      w.tried += end - i;
+      Mask* out = to.masks.data();
+      uint32_t* out_ids = to.ids.data();
+      if constexpr (W == 1) {
+        if (simd_) {
+          static_assert(sizeof(Mask) == sizeof(uint64_t));
+          n = detail::narrow_avx2(reinterpret_cast<const uint64_t*>(from.masks.data()),
+                                  from.ids.data(), i, end, occupied.w[0],
+                                  reinterpret_cast<uint64_t*>(out), out_ids, n, &cover.w[0]);
+          i = end;
+        }
+      }
+      for (; i < end; ++i) {
+        const Mask& m = from.masks[i];
+        const bool fits = !m.intersects(occupied);
+        out[n] = m;
+        out_ids[n] = from.ids[i];
+        cover |= m.kept_if(fits);
+        n += fits;
+      }
+      // Dead part: its copies left need as many live placements at least.
+      if (n - to.begin[k] < static_cast<uint32_t>(left)) {
+        ++w.dead_parts;
+        return false;
+      }
+    }
+    to.begin[kinds] = n;
+    // Dead cubicle: an empty one no live placement covers.
+    if (full_.and_not(occupied).and_not(cover).any()) {
+      ++w.dead_cells;
+      return false;
+    }
+    return true;
+  }
+
+  // The sealed-pocket cut, before narrowing (cheap: it looks only around the placement just
+  // made): an empty cubicle next to it with no empty neighbour, or two such cubicles sealed in
+  // together, when every part is larger. Narrowing would find them dead too, at the cost of a
+  // pass over the live list.
+  bool sealed_pocket(Worker& w, uint32_t id, const Mask& occupied) {
+    if (!options_.sealed_pocket_cut || smallest_part_ < 2) return false;
+    const Mask empty = full_.and_not(occupied);
+    Mask around = halo_[id] & empty;
+    while (around.any()) {
+      const int b = around.lowest();
+      around.w[b >> 6] &= ~(uint64_t{1} << (b & 63));
+      const Mask open = neighbours_[b] & empty;
+      if (!open.any()) {
+        ++w.sealed_pockets;
+        return true;
+      }
+      if (smallest_part_ > 2 && single_bit(open)) {
+        const int c = open.lowest();
+        Mask beyond = neighbours_[c] & empty;
+        beyond.w[b >> 6] &= ~(uint64_t{1} << (b & 63));
+        if (!beyond.any()) {
+          ++w.sealed_pockets;
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  static bool single_bit(const Mask& m) {
+    int words = 0;
+    bool one = true;
+    for (int k = 0; k < W; ++k) {
+      words += m.w[k] != 0;
+      one &= (m.w[k] & (m.w[k] - 1)) == 0;
+    }
+    return words == 1 && one;
+  }
+
+  // The number of live placements covering each cubicle, in bit slices saturating at 8.
+  void count_cover(Level& l) const {
+    if constexpr (W == 1) {
+      if (simd_) {
+        uint64_t out[4];
+        detail::count_cover_avx2(reinterpret_cast<const uint64_t*>(l.masks.data()), l.size(), out);
+        l.c0.w[0] = out[0];
+        l.c1.w[0] = out[1];
+        l.c2.w[0] = out[2];
+        l.sat.w[0] = out[3];
+        return;
+      }
+    }
+    Mask c0, c1, c2, sat;
+    const uint32_t n = l.size();
+    for (uint32_t i = 0; i < n; ++i) {
+      const Mask& m = l.masks[i];
+      const Mask k0 = c0 & m;
+      c0 ^= m;
+      const Mask k1 = c1 & k0;
+      c1 ^= k0;
+      sat |= c2 & k1;
+      c2 ^= k1;
+    }
+    l.c0 = c0;
+    l.c1 = c1;
+    l.c2 = c2;
+    l.sat = sat;
+  }
+
+  // What a node branches on: an empty cubicle (cell >= 0) or a kind (kind >= 0).
+  struct Choice {
+    int cell = -1;
+    int kind = -1;
+  };
+
+  // The item with the fewest live options: the cubicle covered by the fewest live placements
+  // (ties: the lowest bit, so the static order of optimisation 4 breaks them), or a part whose
+  // live placements times copies left are fewer still. Without fewest_live_options, the lowest
+  // empty cubicle (the source's rule, in the static order).
+  Choice choose(Worker& w, Level& l, const Mask& occupied) {
+    const Mask empty = full_.and_not(occupied);
+    if (!fewest_) return {empty.lowest(), -1};
+    count_cover(l);
+    // Least count first by its high slice, then down: the candidates shrink to the minimum.
+    Mask cand = empty.and_not(l.sat);
+    int best = 0;
+    if (!cand.any()) {
+      cand = empty;
+      best = 8;
+    } else {
+      const Mask* slices[3] = {&l.c2, &l.c1, &l.c0};
+      for (int s = 0; s < 3; ++s) {
+        const Mask t = cand.and_not(*slices[s]);
+        if (t.any()) {
+          cand = t;
+        } else {
+          best += 4 >> s;
+        }
+      }
+    }
+    Choice c{cand.lowest(), -1};
+    if (options_.branch_on_parts) {
+      for (size_t k = 0; k < ex_.kinds.size(); ++k) {
+        const int left = w.remaining[k];
+        if (left == 0) continue;
+        const int64_t options = int64_t{left} * (l.begin[k + 1] - l.begin[k]);
+        if (options < best) {
+          best = static_cast<int>(options);
+          c = {-1, static_cast<int>(k)};
+        }
+      }
+      if (c.kind >= 0) ++w.part_branches;
+    }
+    return c;
+  }
+
+  // Calls f(id, next) for every child of the node at depth (its live list in levels[depth])
+  // that survives the cuts; the child's live list is then in levels[depth + 1], and the worker's
+  // remaining and floor are the child's during the call.
+  template <typename F>
+  void for_each_child(Worker& w, int depth, const Mask& occupied, F&& f) {
+    Level& here = w.levels[depth];
+    Level& next = w.levels[depth + 1];
+    const Choice c = choose(w, here, occupied);
+    const int kinds = static_cast<int>(ex_.kinds.size());
+    const int k_begin = c.kind >= 0 ? c.kind : 0;
+    const int k_end = c.kind >= 0 ? c.kind + 1 : kinds;
+    // The children: the live placements covering the cubicle (collected without branches:
+    // which ones do is not predictable), or all of the kind's.
+    uint32_t* const children = here.children.data();
+    for (int k = k_begin; k < k_end; ++k) {
+      const uint32_t begin = here.begin[k], end = here.begin[k + 1];
+      uint32_t n = 0;
+      if (c.cell >= 0) {
+        const int word = c.cell >> 6, bit = c.cell & 63;
+        for (uint32_t i = begin; i < end; ++i) {
+          children[n] = i;
+          n += here.masks[i].w[word] >> bit & 1;
+        }
+      } else {
+        for (uint32_t i = begin; i < end; ++i) children[n++] = i;
+      }
+      for (uint32_t j = 0; j < n; ++j) {
+        const uint32_t i = children[j];
+        const Mask next_occupied = occupied | here.masks[i];
+        const uint32_t id = here.ids[i];
+        const uint32_t saved_floor = w.floor[k];
+        --w.remaining[k];
+        if (c.kind >= 0) w.floor[k] = id + 1;
+        if (!sealed_pocket(w, id, next_occupied) && narrow(w, here, next, next_occupied) &&
+            (!options_.check_walled_off_regions || regions_fillable(w, next_occupied))) {
+          f(id, next_occupied);
+        }
+        w.floor[k] = saved_floor;
+        ++w.remaining[k];
+        if (stop_.load(std::memory_order_relaxed)) return;
+      }
+    }
+  }
+
+  void dfs_live(Worker& w, int depth, const Mask& occupied) {
+    ++w.nodes;
+    if (++w.unflushed_nodes >= kPollInterval) poll(w);
+    if (occupied == full_) {
+      leaf(w, depth);
+      return;
+    }
+    for_each_child(w, depth, occupied, [&](uint32_t id, const Mask& next) {
+      w.stack[depth] = static_cast<int>(id);
+      dfs_live(w, depth + 1, next);
+    });
+  }
+
+  // ---- The source's search ----------------------------------------------------------------
 
   void run_task(Worker& w, const Task& t) {
     Mask occupied;
@@ -349,7 +722,9 @@ class Search {
     if (sink_) {
       Solution s = to_solution(w, depth);
       bool go_on;
-      {
+      if (options_.concurrent_sink) {
+        go_on = !stop_.load() && sink_(s);
+      } else {
         std::lock_guard<std::mutex> lock(sink_mutex_);
         go_on = !stop_.load() && sink_(s);
       }
@@ -413,7 +788,8 @@ class Search {
       if (control_) control_->solutions.fetch_add(1, std::memory_order_relaxed);
       if (mode_ == SolveMode::count || !sink_) continue;
       Solution image = to_solution(w, depth, &ex_.symmetries[s]);
-      std::lock_guard<std::mutex> lock(sink_mutex_);
+      std::unique_lock<std::mutex> lock(sink_mutex_, std::defer_lock);
+      if (!options_.concurrent_sink) lock.lock();
       if (stop_.load() || !sink_(image)) {
         stop_.store(true);
         return;
@@ -464,6 +840,13 @@ class Search {
   SolveControl* control_;
   const SolutionSink& sink_;
 
+  bool live_ = false;       // the live search (options.live_placements)
+  bool fewest_ = false;     // ... branching on the fewest live options
+  bool simd_ = false;       // ... narrowing with AVX2 (one-word boards)
+  Level root_;              // the live list of the empty board
+  std::vector<Mask> halo_;  // per placement: the cubicles face-adjacent to it, outside it
+  int smallest_part_ = 0;   // cubies in the smallest part
+
   Mask full_;
   std::vector<Mask> masks_;       // per placement
   std::vector<uint32_t> anchor_;  // see constructor
@@ -483,6 +866,15 @@ SolveStats run_search(const Expansion& ex, const Shape& target, const PartSet& p
 }
 
 }  // namespace
+
+SolverOptions source_search_options() {
+  SolverOptions o;
+  o.live_placements = false;
+  o.check_walled_off_regions = true;
+  o.fewest_alternatives_first = true;
+  o.simd = false;
+  return o;
+}
 
 SolveStats solve(const Shape& target, const PartSet& parts, SolveMode mode,
                  const SolverOptions& options, SolveControl* control, const SolutionSink& sink) {
@@ -507,7 +899,8 @@ SolveStats solve(const Shape& target, const PartSet& parts, SolveMode mode,
                             !options.allow_orientation && static_cast<bool>(sink);
   const Expansion ex = detail::expand(target, parts, options, orbit_images);
   const int n = ex.n;
-  if (n <= 64) return run_search<1>(ex, target, parts, mode, options, control, sink);
+  if (n <= 64 && options.one_word_fast_path)
+    return run_search<1>(ex, target, parts, mode, options, control, sink);
   if (n <= 128) return run_search<2>(ex, target, parts, mode, options, control, sink);
   if (n <= 256) return run_search<4>(ex, target, parts, mode, options, control, sink);
   return run_search<8>(ex, target, parts, mode, options, control, sink);

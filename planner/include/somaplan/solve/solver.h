@@ -1,13 +1,18 @@
 // The general solution finder: every way the parts fill the target exactly.
 //
-// The search is exact cover on bitboards: fill the first empty cubicle (in a precomputed cell
-// order) with every placement of an unused part that covers it and fits. The source's
-// optimisations are options here so their effect can be measured (bench/solver_bench.cc); each is
-// named where it acts in solver.cc and counted in SolveStats.
+// The search is exact cover on bitboards. Each node keeps the list of placements still live
+// (inside the empty cubicles, of a part not yet used), narrowed from its parent's; a placement
+// whose child would leave an empty cubicle or an unused part with no live placement is cut
+// before the child exists. A node branches on the item with the fewest live options: an empty
+// cubicle, or a part (live placements times copies left). The source's search (fill the first
+// empty cubicle of a static order, cut after the node by the walled-off region check) stays
+// selectable (source_search_options()), and every technique is an option, named where it acts
+// in solver.cc and counted in SolveStats, so bench/solver_bench.cc can switch each off.
 //
-// Threading: Mode::all and Mode::count and Mode::distinct split the root of the tree over
-// options.threads threads. The sink is then called concurrently and must be thread-safe;
-// with threads == 1 solutions arrive in a deterministic order.
+// Threading: Mode::all and Mode::count and Mode::distinct split the tree a few levels down into
+// a few hundred tasks taken from a shared counter by options.threads threads. The sink is then
+// called from those threads, one call at a time (or concurrently with concurrent_sink); with
+// threads == 1 solutions arrive in a deterministic order.
 #pragma once
 
 #include <atomic>
@@ -33,7 +38,9 @@ struct SolverOptions {
   bool remove_symmetric_rotations = true;
   // Optimisation 3: after every placement, every walled-off region of empty cubicles must be
   // fillable by some sub-multiset of the parts left (generalises the source's divisible-by-4).
-  bool check_walled_off_regions = true;
+  // The live search's dead-cubicle cut subsumes most of it (the cube: 42 cuts in 140,077
+  // checks), so it is off by default; source_search_options() turns it on.
+  bool check_walled_off_regions = false;
   // Optimisation 4: fill the cubicle with the fewest alternatives first (static cell order by
   // the number of placements covering each cell).
   bool fewest_alternatives_first = true;
@@ -46,7 +53,33 @@ struct SolverOptions {
   // every fixed-position solution is searched for directly.
   bool expand_orbits = true;
 
+  // The search core (issue 13). Off: the source's search as it was.
+  // Per-node live placement lists, narrowed from the parent's; dead cubicles and dead parts
+  // (no live placement left) cut a child before it exists.
+  bool live_placements = true;
+  // With live_placements: branch on the empty cubicle with the fewest live placements (counted
+  // exactly up to 7) rather than the first empty one in the static order of optimisation 4.
+  // Off, solutions arrive in the source's order (the assembly planner's plan ranking relies on
+  // it for its tie-break).
+  bool fewest_live_options = true;
+  // With fewest_live_options: parts are items too; a part's options are its live placements
+  // times its copies left, and it is chosen when that is fewer than the best cubicle's.
+  bool branch_on_parts = true;
+  // With live_placements: before narrowing a child's list, cut it when the placement just made
+  // seals in an empty cubicle, or two, next to it, and every part is larger.
+  bool sealed_pocket_cut = true;
+  // Targets of at most 64 cubicles use one 64-bit word per board (off: two words).
+  bool one_word_fast_path = true;
+  // The live-list narrowing with AVX2 where the CPU has it (checked at run time); the scalar
+  // path gives the same lists, so every count is the same.
+  bool simd = true;
+
   int threads = 2;
+  // Tasks the tree is split into for threads > 1 (at least; a level is split whole).
+  int split_tasks = 256;
+  // The sink may be called concurrently from the search threads (it must be thread-safe);
+  // off, calls are serialised by the solver. Lets a sink's own work use every thread.
+  bool concurrent_sink = false;
 
   // A placement is only generated for (part, orientation) pairs this accepts; empty = all.
   // The assembly planner uses it to drop orientations a part can never be brought into
@@ -70,10 +103,17 @@ struct Solution {
 
 // The finder counts its own work. All counters are totals over all threads.
 struct SolveStats {
-  uint64_t nodes = 0;              // search nodes entered (one per placement made, plus root)
+  uint64_t nodes = 0;              // search nodes entered (one per placement made and not cut,
+                                   // plus the root)
   uint64_t placements_tried = 0;   // placement-fit tests ("mems" of this search)
   uint64_t region_checks = 0;      // walled-off region checks run
   uint64_t region_prunes = 0;      // nodes cut by the walled-off region check
+  uint64_t dead_cells = 0;         // children cut before they exist: an empty cubicle unreachable
+  uint64_t dead_parts = 0;         // ... an unused part with fewer live placements than copies
+  uint64_t sealed_pockets = 0;     // ... a pocket of 1 or 2 empty cubicles sealed in (cheap test)
+  uint64_t part_branches = 0;      // nodes that branched on a part rather than a cubicle
+  uint64_t tasks = 0;              // units of parallel work the tree was split into
+  bool simd_used = false;          // the AVX2 narrowing ran
   uint64_t solutions = 0;          // solutions found (in distinct mode: classes)
   uint64_t placements = 0;         // placements precomputed inside the target
   uint64_t rotations_removed = 0;  // part rotations dropped as equivalent to a kept one
@@ -93,7 +133,15 @@ struct SolveControl {
   std::function<bool()> should_stop;
   std::atomic<uint64_t> nodes{0};      // updated every few thousand nodes
   std::atomic<uint64_t> solutions{0};  // updated at every solution
+  // The split of the tree: tasks_done / tasks_total estimates the fraction searched (tasks are
+  // unequal; it is a progress bar, not a forecast). tasks_total is set once the split is made.
+  std::atomic<uint64_t> tasks_total{0};
+  std::atomic<uint64_t> tasks_done{0};
 };
+
+// The source's search, as the solver was before issue 13: no live lists, the static order,
+// the walled-off region check. For comparison (bench/solver_bench.cc reports ratios to it).
+SolverOptions source_search_options();
 
 // Return false to stop the search.
 using SolutionSink = std::function<bool(const Solution&)>;
