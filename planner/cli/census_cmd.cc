@@ -1,10 +1,13 @@
-// somaplan census: every fixed-position solution of a shape through every planning stage.
+// somaplan census: every fixed-position solution of a shape through every planning stage, on
+// both cores. When stderr is a terminal, a progress line is drawn there while it runs.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <string>
 
 #include "assembly_args.h"
 #include "commands.h"
+#include "progress.h"
 #include "somaplan/assemble/assembly.h"
 
 namespace somaplan::cli {
@@ -35,7 +38,16 @@ int census_command(const Args& args) {
       throw InputError("usage", a, "unknown option '" + a + "'");
     }
   }
-  Census c = census(problem.target, problem.parts, problem.layout, problem.robot, nullptr);
+  PlanControl control;
+  Census c;
+  {
+    ProgressLine progress(true, [&control](double seconds) {
+      const double n = static_cast<double>(control.solutions_examined.load());
+      return "census: " + ProgressLine::si(n) + " solutions examined, " +
+             ProgressLine::si(n / std::max(seconds, 1e-3)) + " per second";
+    });
+    c = census(problem.target, problem.parts, problem.layout, problem.robot, &control);
+  }
   if (json) {
     nlohmann::json j;
     j["shape"] = problem.target.name;
@@ -52,9 +64,8 @@ int census_command(const Args& args) {
     j["entries_tried"] = c.entries_tried;
     j["solver_nodes"] = c.solver_nodes;
     j["seconds"] = c.seconds;
-    j["stage_seconds"] = {{"regrasp", c.regrasp_seconds},
-                          {"ordering", c.ordering_seconds},
-                          {"solver", c.seconds - c.regrasp_seconds - c.ordering_seconds}};
+    // ordering is summed over the threads that ran it (thread-seconds, not wall time).
+    j["stage_seconds"] = {{"regrasp", c.regrasp_seconds}, {"ordering", c.ordering_seconds}};
     std::cout << j.dump(2) << "\n";
     return 0;
   }
@@ -71,10 +82,11 @@ int census_command(const Args& args) {
   for (size_t i = 0; i < c.failures.size(); ++i)
     std::printf(" %s %llu", to_string(static_cast<Failure>(i)),
                 static_cast<unsigned long long>(c.failures[i]));
-  std::printf("\n  %llu ordering states, %llu solver nodes; %.3f s (regrasp %.4f, ordering %.3f)\n",
-              static_cast<unsigned long long>(c.nodes),
-              static_cast<unsigned long long>(c.solver_nodes), c.seconds, c.regrasp_seconds,
-              c.ordering_seconds);
+  std::printf(
+      "\n  %llu ordering states, %llu solver nodes; %.3f s (regrasp %.4f, ordering %.3f "
+      "thread-seconds)\n",
+      static_cast<unsigned long long>(c.nodes), static_cast<unsigned long long>(c.solver_nodes),
+      c.seconds, c.regrasp_seconds, c.ordering_seconds);
   return 0;
 }
 

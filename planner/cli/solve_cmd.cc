@@ -1,10 +1,13 @@
 // somaplan solve: the general solution finder from the command line.
 //
 //   somaplan solve --shape cube [--first|--all|--count|--distinct] [--json] [--threads N] [--stats]
+//                  [--source-search]
 //
 // Contract (scripts rely on it): --count prints the number alone on stdout (with --distinct, the
 // number of classes); --shape-file takes the JSON or the layered text form; bad input exits 2
 // with the message on stderr. Solutions print as lettered layered text, or JSON with --json.
+// When stderr is a terminal, a progress line is drawn there while the search runs (and erased).
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -12,9 +15,10 @@
 
 #include "commands.h"
 #include "problem_args.h"
+#include "progress.h"
 #include "somaplan/core/errors.h"
-#include "somaplan/input/io.h"
 #include "somaplan/core/options.h"
+#include "somaplan/input/io.h"
 #include "somaplan/solve/solver.h"
 
 namespace somaplan::cli {
@@ -24,13 +28,14 @@ namespace {
 constexpr const char* kUsage =
     "usage: somaplan solve (--shape NAME | --shape-file F) [--parts NAME | --parts-file F]\n"
     "                      [--first | --all | --count | --distinct] [--json] [--threads N]\n"
-    "                      [--stats]\n"
+    "                      [--stats] [--source-search]\n"
     "  --first     print the first solution found (default)\n"
     "  --all       print every fixed-position solution\n"
     "  --count     print the number of solutions alone (with --distinct: of classes)\n"
     "  --distinct  one solution per class under the shape's symmetries (mirror parts swap)\n"
     "  --json      JSON instead of lettered layered text\n"
-    "  --stats     the finder's own counters on stderr\n";
+    "  --stats     the finder's own counters on stderr\n"
+    "  --source-search  the source's search (the solver before issue 13), for comparison\n";
 
 nlohmann::json solution_json(const Solution& s, const PartSet& parts) {
   nlohmann::json placed = nlohmann::json::array();
@@ -54,6 +59,12 @@ nlohmann::json stats_json(const SolveStats& st) {
           {"placements_tried", st.placements_tried},
           {"region_checks", st.region_checks},
           {"region_prunes", st.region_prunes},
+          {"dead_cells", st.dead_cells},
+          {"dead_parts", st.dead_parts},
+          {"sealed_pockets", st.sealed_pockets},
+          {"part_branches", st.part_branches},
+          {"tasks", st.tasks},
+          {"simd", st.simd_used},
           {"solutions", st.solutions},
           {"placements", st.placements},
           {"rotations_removed", st.rotations_removed},
@@ -76,7 +87,8 @@ int solve_command(const Args& args) {
   Problem problem;
   const std::vector<std::string> rest = parse_problem(args, &problem);
   bool all = false, count = false, distinct = false, json = false, stats = false;
-  SolverOptions options;
+  bool source_search = false;
+  int threads = SolverOptions{}.threads;
   for (size_t i = 0; i < rest.size(); ++i) {
     const std::string& a = rest[i];
     if (a == "--first") {
@@ -91,8 +103,10 @@ int solve_command(const Args& args) {
       json = true;
     } else if (a == "--stats") {
       stats = true;
+    } else if (a == "--source-search") {
+      source_search = true;
     } else if (a == "--threads" && i + 1 < rest.size()) {
-      options.threads = static_cast<int>(parse_integer_option(a, rest[++i], 1, 256));
+      threads = static_cast<int>(parse_integer_option(a, rest[++i], 1, 256));
     } else {
       std::fputs(kUsage, stderr);
       throw InputError("usage", a, "unknown option for solve");
@@ -102,6 +116,8 @@ int solve_command(const Args& args) {
                          : distinct ? SolveMode::distinct
                          : all      ? SolveMode::all
                                     : SolveMode::first;
+  SolverOptions options = source_search ? source_search_options() : SolverOptions{};
+  options.threads = threads;
   const std::vector<char> letters = part_letters(problem.parts);
   nlohmann::json found = nlohmann::json::array();
   std::mutex out_mutex;  // the sink runs on the solver's threads
@@ -117,7 +133,25 @@ int solve_command(const Args& args) {
       return true;
     };
   }
-  const SolveStats st = solve(problem.target, problem.parts, mode, options, nullptr, sink);
+  SolveControl control;
+  SolveStats st;
+  {
+    // Not over solutions streaming to the same terminal.
+    ProgressLine progress(count || json || !isatty(STDOUT_FILENO), [&control](double seconds) {
+      const double nodes = static_cast<double>(control.nodes.load());
+      const uint64_t total = control.tasks_total.load();
+      std::string line = "solving: " + ProgressLine::si(nodes) + " nodes, " +
+                         ProgressLine::si(static_cast<double>(control.solutions.load())) +
+                         " solutions, " + ProgressLine::si(nodes / std::max(seconds, 1e-3)) +
+                         " nodes/s";
+      if (total > 1) {
+        line += ", " + std::to_string(control.tasks_done.load() * 100 / total) + "% of " +
+                std::to_string(total) + " tasks";
+      }
+      return line;
+    });
+    st = solve(problem.target, problem.parts, mode, options, &control, sink);
+  }
   if (count) {
     std::cout << st.solutions << "\n";
   } else if (json) {

@@ -203,6 +203,9 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
 
   SolverOptions so;
   so.threads = 1;  // deterministic solution order; the search stops from the sink
+  // The source's solution order (live lists and their cuts, but the static cell order): plans
+  // of equal rank are told apart by their solution's index in it, so the plans stay as they were.
+  so.fewest_live_options = false;
   // allow_orientation breaks the target's symmetry, so the solver searches directly here.
   so.allow_orientation = [&job](int part, int orientation) {
     return static_cast<bool>(job.regrasp[part].reachable[orientation]);
@@ -278,7 +281,9 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
             result.plans.insert(at, std::move(plan));
             if (result.plans.size() > static_cast<size_t>(best_k)) result.plans.pop_back();
           }
-          if (control) control->plans_found.fetch_add(1);
+          // The plans kept (at most best_k), not every plan ever accepted: a progress count
+          // that only goes up and ends at the job's number of plans.
+          if (control) control->plans_found.store(result.plans.size());
         }
       }
     }
@@ -338,34 +343,42 @@ Census census(const Shape& target, const PartSet& parts, const Layout& layout,
   c.assemblable.assign(robot.max_manipulations + 1, 0);
   const int M = robot.max_manipulations;
   OrderStats os;
-  bool cancelled = false;
+  std::atomic<bool> cancelled{false};
   SolverOptions so;
-  so.threads = 1;  // every fixed-position solution, no orientation filter: the census is complete
+  // Every fixed-position solution, no orientation filter: the census is complete. The counts
+  // are sums, so the order does not matter: the sink runs on the solver's threads at once (both
+  // cores), each with its own model, and only the totals are taken under a lock.
+  so.concurrent_sink = true;
   // One solution per symmetry class, each class's images reported: about 5x faster than the
   // direct search for the cube's 11520 (bench/solver_bench.cc BM_CubeAll_*).
   so.expand_orbits = true;
   SolveControl solve_control;
-  SolutionModel model;  // rebuilt in place for every solution
+  std::mutex totals;  // guards c and os
   auto sink = [&](const Solution& s) -> bool {
     if (control && control->cancel.load()) {
       cancelled = true;
       return false;
     }
-    ++c.fixed_solutions;
-    if (control) control->solutions_examined.store(c.fixed_solutions);
     const int64_t sink_start = now_ns();
+    thread_local SolutionModel model;  // rebuilt in place for every solution, one per thread
     build_model(target, parts, s, job.regrasp, &model);
     const SolutionModel& m = model;
+    OrderStats local;
     // Without the push allowed by the robot, the with-push figure is the no-push one.
-    Verdict v = verdict(m, M, robot.allow_last_push, &os);
+    Verdict v = verdict(m, M, robot.allow_last_push, &local);
     Pads pads = pad_offsets(m.touch_x, m.touch_y);
+    const Failure f = classify(v, pads.cycle);
+    std::lock_guard<std::mutex> lock(totals);
+    ++c.fixed_solutions;
+    if (control) control->solutions_examined.store(c.fixed_solutions);
+    os += local;
     c.pad_cycle += pads.cycle;
     c.put_graspable_no_push += v.no_push >= kGraspable;
     c.put_graspable_with_push += v.with_push >= kGraspable;
     if (!pads.cycle) {
       for (int k = 0; k <= M; ++k) c.assemblable[k] += v.with_push >= kGraspable + 1 + M - k;
     }
-    ++c.failures[static_cast<int>(classify(v, pads.cycle))];
+    ++c.failures[static_cast<int>(f)];
     c.ordering_seconds += (now_ns() - sink_start) * 1e-9;
     return true;
   };
@@ -374,7 +387,7 @@ Census census(const Shape& target, const PartSet& parts, const Layout& layout,
   c.solver_nodes = ss.nodes;
   c.nodes = os.states;
   c.entries_tried = os.entries_tried;
-  c.cancelled = cancelled;
+  c.cancelled = cancelled.load();
   c.seconds = (now_ns() - start) * 1e-9;
   if (control) control->stage.store(4);
   return c;

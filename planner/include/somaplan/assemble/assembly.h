@@ -84,8 +84,8 @@ struct Census {
   bool cancelled = false;
   uint64_t solver_nodes = 0;    // the solution finder's nodes
   double regrasp_seconds = 0;   // validation and regrasp tables, before solving
-  double ordering_seconds = 0;  // per-solution stages (relations, verdict, pads);
-                                // the rest of seconds is the solution finder
+  double ordering_seconds = 0;  // per-solution stages (relations, verdict, pads), summed
+                                // over the threads that ran them (thread-seconds)
 };
 
 // no_plan is a proof: every solution was examined. bored: a budget, the deadline or
