@@ -3,13 +3,14 @@
 find_package(Boost 1.81 REQUIRED)
 find_package(spdlog REQUIRED)
 
-add_library(somaplan_engine STATIC src/engine.cc)
+add_library(somaplan_engine STATIC src/engine.cc src/lease_owner.cc)
 target_include_directories(somaplan_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(somaplan_engine PUBLIC somaplan_api somaplan_planner somaplan_storage
                                              spdlog::spdlog nlohmann_json::nlohmann_json
                                              Threads::Threads)
 
-add_library(somaplan_server STATIC src/request_handler.cc src/http_listener.cc src/config.cc)
+add_library(somaplan_server STATIC src/request_handler.cc src/http_listener.cc src/config.cc
+                                   src/data_dir_lock.cc src/exit_codes.cc)
 target_include_directories(somaplan_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(somaplan_server PUBLIC somaplan_engine Boost::headers)
 

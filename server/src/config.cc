@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "somaplan/server/exit_codes.h"
+
 namespace somaplan::server {
 namespace {
 
@@ -76,6 +78,14 @@ const std::vector<Setting>& settings() {
        [](DaemonConfig& c, const std::string& v) { c.listener.request_timeout_s = to_seconds(v); }},
       {"idle-timeout", "seconds a kept-alive connection may idle (default 30)",
        [](DaemonConfig& c, const std::string& v) { c.listener.idle_timeout_s = to_seconds(v); }},
+      {"max-attempts",
+       "starts of a job before it ends failed (attempts_exhausted) when its daemon keeps "
+       "stopping or crashing while it runs (default 3)",
+       [](DaemonConfig& c, const std::string& v) {
+         c.engine.max_attempts = int(to_integer(v, 1, 1000));
+       }},
+      {"busy-timeout", "seconds to wait for a database lock another process holds (default 5)",
+       [](DaemonConfig& c, const std::string& v) { c.busy_timeout_s = to_seconds(v); }},
       {"lease", "seconds of a running job's lease (default 30)",
        [](DaemonConfig& c, const std::string& v) { c.engine.lease_s = to_seconds(v); }},
       {"grace", "seconds running jobs may finish at shutdown before requeue (default 20)",
@@ -160,11 +170,16 @@ std::string config_usage() {
       "environment as SOMAPLAN_<NAME> and from a JSON\nconfig file (--config FILE) as "
       "\"name_with_underscores\"; flags win over the environment,\nwhich wins over the file.\n\n";
   out += "  --config FILE          JSON config file\n";
+  out +=
+      "  --integrity-check      check the whole database (PRAGMA integrity_check), print the\n"
+      "                         result and exit (0 sound, 5 damaged); safe while a daemon runs\n";
   for (const Setting& s : settings()) {
     std::string flag = std::string("--") + s.name + (s.is_switch ? "" : " V");
     flag.resize(std::max<size_t>(flag.size(), 22), ' ');
     out += "  " + flag + " " + s.help + "\n";
   }
+  out += "\n";
+  out += exit_codes_usage();
   return out;
 }
 
@@ -192,6 +207,10 @@ DaemonConfig load_config(int argc, const char* const* argv, const std::vector<st
     if (arg == "--help" || arg == "-h") {
       c.help = true;
       return c;
+    }
+    if (arg == "--integrity-check") {
+      c.integrity_check = true;
+      continue;
     }
     if (arg.rfind("--", 0) != 0) throw ConfigError("unexpected argument \"" + arg + "\"");
     arg = arg.substr(2);

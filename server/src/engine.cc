@@ -11,6 +11,7 @@
 #include "somaplan/plan/plan_json.h"
 #include "somaplan/assemble/plan_transform.h"
 #include "somaplan/api/sha256.h"
+#include "somaplan/server/lease_owner.h"
 
 namespace somaplan::server {
 
@@ -121,9 +122,11 @@ std::string Engine::new_id(const char* prefix) {
 }
 
 void Engine::start() {
-  const auto rec = store_.recover(unix_now());
-  if (rec.requeued || rec.cancelled)
-    spdlog::info("recovered orphaned jobs: {} requeued, {} cancelled", rec.requeued, rec.cancelled);
+  const auto rec = store_.recover(unix_now(), {lease_owner_gone, config_.max_attempts});
+  if (rec.requeued || rec.cancelled || rec.failed)
+    spdlog::info(
+        "recovered orphaned jobs: {} requeued, {} cancelled, {} failed (attempts_exhausted)",
+        rec.requeued, rec.cancelled, rec.failed);
   stopping_ = false;
   accepting_ = true;
   for (int i = 0; i < config_.workers; ++i) {
@@ -467,9 +470,11 @@ void Engine::monitor_loop() {
     if (now - last_reap > config_.lease_s / 2) {
       last_reap = now;
       try {
-        if (int n = store_.requeue_expired(now); n > 0) {
-          counters_.requeued += n;
-          spdlog::info("{} jobs with expired leases requeued", n);
+        const auto rec = store_.requeue_expired(now, config_.max_attempts);
+        if (rec.requeued + rec.cancelled + rec.failed > 0) {
+          counters_.requeued += rec.requeued;
+          spdlog::info("jobs with expired leases: {} requeued, {} cancelled, {} failed",
+                       rec.requeued, rec.cancelled, rec.failed);
           wake_workers();
         }
       } catch (const std::exception& e) {

@@ -288,6 +288,9 @@ Response get_readyz(Ctx& c, const Request&, const Params&) {
     throw ApiError(503, "shutting_down", "the daemon is shutting down", json::object(),
                    {{"Retry-After", "5"}});
   if (!c.engine.workers_running()) throw ApiError(503, "not_ready", "no worker is running");
+  if (!c.engine.store().writable())
+    throw ApiError(503, "storage_full", "the disk holding the database is full", json::object(),
+                   {{"Retry-After", "30"}});
   try {
     c.engine.store().schema_version();
   } catch (const std::exception& e) {
@@ -416,6 +419,16 @@ Response RequestHandler::handle(const Request& req) {
     r = error_response(e);
   } catch (const InputError& e) {
     r = error_response(400, e.code(), e.what(), {{"where", e.where()}});
+  } catch (const storage::StoreError& e) {
+    // A full disk is the operator's to fix and the client's to retry, not a bug: nothing was
+    // written, everything accepted before is kept.
+    spdlog::error("{} {}: storage: {}", req.method, req.path, e.what());
+    r = e.fault() == storage::StoreFault::full
+            ? error_response(ApiError(503, "storage_full",
+                                      "the disk holding the database is full; nothing was "
+                                      "written; retry later",
+                                      json::object(), {{"Retry-After", "30"}}))
+            : error_response(500, "internal", "internal error; the daemon log has the details");
   } catch (const std::exception& e) {
     spdlog::error("{} {}: internal error: {}", req.method, req.path, e.what());
     r = error_response(500, "internal", "internal error; the daemon log has the details");

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "somaplan/storage/store.h"
+#include "sqlite_fault.h"
 
 namespace somaplan::storage {
 namespace {
@@ -67,10 +68,10 @@ ALTER TABLE jobs ADD COLUMN outcome_json TEXT NOT NULL DEFAULT '';
 
 void exec(sqlite3* db, const char* sql) {
   char* err = nullptr;
-  if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+  if (const int rc = sqlite3_exec(db, sql, nullptr, nullptr, &err); rc != SQLITE_OK) {
     std::string message = err ? err : sqlite3_errmsg(db);
     sqlite3_free(err);
-    throw StoreError("migration: " + message);
+    throw StoreError("migration: " + message, fault_of(rc));
   }
 }
 
@@ -96,7 +97,9 @@ void migrate(sqlite3* db) {
     if (v > latest_schema_version()) {
       exec(db, "ROLLBACK");
       throw StoreError("database schema version " + std::to_string(v) +
-                       " is newer than this program's " + std::to_string(latest_schema_version()));
+                           " is newer than this program's " +
+                           std::to_string(latest_schema_version()),
+                       StoreFault::schema_newer);
     }
     if (v == latest_schema_version()) {
       exec(db, "COMMIT");

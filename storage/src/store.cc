@@ -3,10 +3,13 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <mutex>
 
 #include "schema.h"
+#include "sqlite_fault.h"
 
 namespace somaplan::storage {
 
@@ -19,8 +22,13 @@ bool is_known_state(const std::string& s) {
 
 namespace {
 
+// The fault of the last failure on this thread, so that a write transaction unwinding from it
+// knows whether the disk was full (WriteTxn).
+thread_local StoreFault t_last_fault = StoreFault::other;
+
 [[noreturn]] void fail(sqlite3* db, const std::string& what) {
-  throw StoreError(what + ": " + sqlite3_errmsg(db));
+  t_last_fault = fault_of(sqlite3_extended_errcode(db));
+  throw StoreError(what + ": " + sqlite3_errmsg(db), t_last_fault);
 }
 
 // A prepared statement with positional binding from 1 and RAII finalisation.
@@ -87,32 +95,109 @@ void exec(sqlite3* db, const char* sql) {
 
 sqlite3* open_connection(const std::string& path, int flags, int busy_timeout_ms) {
   sqlite3* db = nullptr;
-  if (sqlite3_open_v2(path.c_str(), &db, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
+  if (const int rc = sqlite3_open_v2(path.c_str(), &db, flags | SQLITE_OPEN_NOMUTEX, nullptr);
+      rc != SQLITE_OK) {
     std::string message = db ? sqlite3_errmsg(db) : "out of memory";
     sqlite3_close(db);
-    throw StoreError("cannot open " + path + ": " + message);
+    throw StoreError("cannot open " + path + ": " + message, fault_of(rc));
   }
   sqlite3_busy_timeout(db, busy_timeout_ms);
   return db;
 }
 
 // The write transaction: BEGIN IMMEDIATE takes the write lock up front, so a transaction that
-// reads then writes cannot fail half-way with SQLITE_BUSY.
+// reads then writes cannot fail half-way with SQLITE_BUSY. With disk_full given, it keeps that
+// flag: set when the transaction fails for want of space, cleared when one that changed rows
+// commits (so there was room).
 class WriteTxn {
  public:
-  explicit WriteTxn(sqlite3* db) : db_(db) { exec(db, "BEGIN IMMEDIATE"); }
+  explicit WriteTxn(sqlite3* db, std::atomic<bool>* disk_full = nullptr)
+      : db_(db), disk_full_(disk_full), changes_(sqlite3_total_changes64(db)) {
+    t_last_fault = StoreFault::other;
+    exec(db, "BEGIN IMMEDIATE");
+  }
   ~WriteTxn() {
-    if (!done_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    if (done_) return;
+    if (disk_full_ && t_last_fault == StoreFault::full) *disk_full_ = true;
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
   }
   void commit() {
     exec(db_, "COMMIT");
     done_ = true;
+    if (disk_full_ && sqlite3_total_changes64(db_) != changes_) *disk_full_ = false;
   }
 
  private:
   sqlite3* db_;
+  std::atomic<bool>* disk_full_;
+  sqlite3_int64 changes_;
   bool done_ = false;
 };
+
+// Running jobs recovery may release, with whether each is orphaned.
+struct Orphan {
+  std::string id;
+  int attempts = 0;
+  bool cancel_requested = false;
+};
+
+// Releases running jobs chosen by is_orphan(owner, lease_expires): cancelled if a cancel was
+// requested, failed after max_attempts starts (0 = no cap), else back to queued.
+template <class IsOrphan>
+RecoverCounts release_orphans(sqlite3* db, double now, int max_attempts, IsOrphan is_orphan) {
+  std::vector<Orphan> orphans;
+  {
+    Stmt s(db,
+           "SELECT id, lease_owner, lease_expires, attempts, cancel_requested FROM jobs "
+           "WHERE state = 'running'");
+    while (s.step())
+      if (is_orphan(s.text(1), s.real(2)))
+        orphans.push_back({s.text(0), static_cast<int>(s.integer(3)), s.integer(4) != 0});
+  }
+  RecoverCounts counts;
+  for (const Orphan& o : orphans) {
+    const char* end = nullptr;
+    if (o.cancel_requested) {
+      end =
+          "UPDATE jobs SET state = 'cancelled', finished_at = ?, lease_owner = NULL, "
+          "lease_expires = 0, stage = 'done' WHERE id = ?";
+      ++counts.cancelled;
+    } else if (max_attempts > 0 && o.attempts >= max_attempts) {
+      end =
+          "UPDATE jobs SET state = 'failed', finished_at = ?, lease_owner = NULL, "
+          "lease_expires = 0, stage = 'done', error_json = ? WHERE id = ?";
+      ++counts.failed;
+    } else {
+      end =
+          "UPDATE jobs SET state = 'queued', lease_owner = NULL, lease_expires = 0, "
+          "stage = '', started_at = 0 WHERE id = ?";
+      ++counts.requeued;
+    }
+    Stmt s(db, end);
+    if (o.cancel_requested) {
+      s.bind(now);
+    } else if (max_attempts > 0 && o.attempts >= max_attempts) {
+      // The code and message the API shows as the job's error (records.h error_json).
+      s.bind(now).bind(
+          "{\"code\":\"attempts_exhausted\",\"message\":\"the job was started " +
+          std::to_string(o.attempts) +
+          " times and never finished: its daemon stopped or crashed while planning it each "
+          "time, so it is not run again\",\"details\":{\"attempts\":" +
+          std::to_string(o.attempts) + ",\"max_attempts\":" + std::to_string(max_attempts) + "}}");
+    }
+    s.bind(o.id);
+    s.run();
+  }
+  return counts;
+}
+
+// The rows of a check pragma (quick_check, integrity_check), one a line.
+std::string check_rows(sqlite3* db, const char* pragma) {
+  Stmt s(db, pragma);
+  std::string out;
+  while (s.step()) out += (out.empty() ? "" : "\n") + s.text(0);
+  return out.empty() ? "no answer" : out;
+}
 
 constexpr const char* kJobColumns =
     "seq, id, state, request_json, input_key, exact_key, shape_hash, idem_key, idem_body, "
@@ -209,6 +294,8 @@ struct Store::Impl {
   sqlite3* writer = nullptr;
   std::mutex pool_mutex;
   std::vector<sqlite3*> free_readers;
+  std::atomic<bool> disk_full{false};                // WriteTxn keeps it; writable() probes it
+  std::chrono::steady_clock::time_point last_probe;  // guarded by write_mutex
 
   ~Impl() {
     for (sqlite3* db : free_readers) sqlite3_close(db);
@@ -247,6 +334,14 @@ std::unique_ptr<Store> Store::open(const std::string& path, int busy_timeout_ms)
   impl->path = path;
   impl->busy_timeout_ms = busy_timeout_ms;
   impl->writer = open_connection(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, busy_timeout_ms);
+  // SQLite opens a file it may not write read-only without a word; the first write would fail.
+  if (sqlite3_db_readonly(impl->writer, "main") == 1)
+    throw StoreError(path + " is read-only for this process", StoreFault::read_only);
+  // Damage found now is reported now, not as "malformed" on every request later. quick_check
+  // reads every page but skips the index-versus-table cross-check (integrity_check, on demand).
+  if (const std::string check = check_rows(impl->writer, "PRAGMA quick_check"); check != "ok")
+    throw StoreError(path + " is damaged (quick_check: " + check.substr(0, 400) + ")",
+                     StoreFault::damaged);
   exec(impl->writer, "PRAGMA journal_mode = WAL");
   // NORMAL is durable across application crashes in WAL mode (only power loss can lose the
   // last transactions); FULL also survives power loss. Jobs are cheap to resubmit but a 202 is
@@ -255,6 +350,34 @@ std::unique_ptr<Store> Store::open(const std::string& path, int busy_timeout_ms)
   exec(impl->writer, "PRAGMA foreign_keys = ON");
   migrate(impl->writer);
   return std::unique_ptr<Store>(new Store(std::move(impl)));
+}
+
+std::string Store::check_file(const std::string& path) {
+  sqlite3* db = open_connection(path, SQLITE_OPEN_READONLY, 5000);
+  try {
+    std::string out = check_rows(db, "PRAGMA integrity_check");
+    sqlite3_close(db);
+    return out;
+  } catch (...) {
+    sqlite3_close(db);
+    throw;
+  }
+}
+
+int Store::file_schema_version(const std::string& path) {
+  try {
+    sqlite3* db = open_connection(path, SQLITE_OPEN_READONLY, 0);
+    int version = -1;
+    if (sqlite3_stmt* st = nullptr;
+        sqlite3_prepare_v2(db, "PRAGMA user_version", -1, &st, nullptr) == SQLITE_OK) {
+      if (sqlite3_step(st) == SQLITE_ROW) version = sqlite3_column_int(st, 0);
+      sqlite3_finalize(st);
+    }
+    sqlite3_close(db);
+    return version;
+  } catch (const StoreError&) {
+    return -1;
+  }
 }
 
 int Store::latest_schema_version() {
@@ -271,7 +394,7 @@ SubmitOutcome Store::submit(JobRecord job, int max_queued, const std::vector<Pla
                             const std::vector<SolutionRecord>& solutions) {
   std::lock_guard<std::mutex> lock(impl_->write_mutex);
   sqlite3* db = impl_->writer;
-  WriteTxn txn(db);
+  WriteTxn txn(db, &impl_->disk_full);
   SubmitOutcome out;
   if (!job.idem_key.empty()) {
     Stmt s(db, sql("SELECT ", kJobColumns, " FROM jobs WHERE idem_key = ?").c_str());
@@ -327,7 +450,7 @@ std::optional<JobRecord> Store::lease_next(const std::string& owner, double now,
                                            double lease_expires) {
   std::lock_guard<std::mutex> lock(impl_->write_mutex);
   sqlite3* db = impl_->writer;
-  WriteTxn txn(db);
+  WriteTxn txn(db, &impl_->disk_full);
   std::string id;
   {
     Stmt s(db, "SELECT id FROM jobs WHERE state = 'queued' ORDER BY seq LIMIT 1");
@@ -350,7 +473,7 @@ bool Store::heartbeat(const std::string& id, const std::string& owner, double le
                       const std::string& stage, uint64_t solutions_examined, uint64_t plans_found) {
   std::lock_guard<std::mutex> lock(impl_->write_mutex);
   sqlite3* db = impl_->writer;
-  WriteTxn txn(db);
+  WriteTxn txn(db, &impl_->disk_full);
   Stmt s(db,
          "UPDATE jobs SET lease_expires = ?, stage = ?, solutions_examined = ?, plans_found = ? "
          "WHERE id = ? AND state = 'running' AND lease_owner = ?");
@@ -368,7 +491,7 @@ bool Store::finish(const std::string& id, const std::string& owner, const std::s
                    const std::string& outcome_json) {
   std::lock_guard<std::mutex> lock(impl_->write_mutex);
   sqlite3* db = impl_->writer;
-  WriteTxn txn(db);
+  WriteTxn txn(db, &impl_->disk_full);
   {
     Stmt s(
         db,
@@ -389,7 +512,7 @@ bool Store::finish(const std::string& id, const std::string& owner, const std::s
 bool Store::requeue(const std::string& id, const std::string& owner) {
   std::lock_guard<std::mutex> lock(impl_->write_mutex);
   sqlite3* db = impl_->writer;
-  WriteTxn txn(db);
+  WriteTxn txn(db, &impl_->disk_full);
   Stmt s(db,
          "UPDATE jobs SET state = 'queued', lease_owner = NULL, lease_expires = 0, stage = '', "
          "started_at = 0 WHERE id = ? AND state = 'running' AND lease_owner = ?");
@@ -400,40 +523,24 @@ bool Store::requeue(const std::string& id, const std::string& owner) {
   return held;
 }
 
-int Store::requeue_expired(double now) {
+RecoverCounts Store::requeue_expired(double now, int max_attempts) {
   std::lock_guard<std::mutex> lock(impl_->write_mutex);
   sqlite3* db = impl_->writer;
-  WriteTxn txn(db);
-  Stmt s(db,
-         "UPDATE jobs SET state = 'queued', lease_owner = NULL, lease_expires = 0, stage = '', "
-         "started_at = 0 WHERE state = 'running' AND lease_expires < ?");
-  s.bind(now);
-  s.run();
-  const int n = sqlite3_changes(db);
+  WriteTxn txn(db, &impl_->disk_full);
+  const RecoverCounts counts = release_orphans(
+      db, now, max_attempts, [&](const std::string&, double expires) { return expires < now; });
   txn.commit();
-  return n;
+  return counts;
 }
 
-RecoverCounts Store::recover(double now) {
+RecoverCounts Store::recover(double now, const RecoverPolicy& policy) {
   std::lock_guard<std::mutex> lock(impl_->write_mutex);
   sqlite3* db = impl_->writer;
-  WriteTxn txn(db);
-  RecoverCounts counts;
-  {
-    Stmt s(db,
-           "UPDATE jobs SET state = 'cancelled', finished_at = ?, lease_owner = NULL, "
-           "lease_expires = 0, stage = 'done' WHERE state = 'running' AND cancel_requested = 1");
-    s.bind(now);
-    s.run();
-    counts.cancelled = sqlite3_changes(db);
-  }
-  {
-    Stmt s(db,
-           "UPDATE jobs SET state = 'queued', lease_owner = NULL, lease_expires = 0, stage = '', "
-           "started_at = 0 WHERE state = 'running'");
-    s.run();
-    counts.requeued = sqlite3_changes(db);
-  }
+  WriteTxn txn(db, &impl_->disk_full);
+  const RecoverCounts counts =
+      release_orphans(db, now, policy.max_attempts, [&](const std::string& owner, double expires) {
+        return expires < now || owner.empty() || (policy.owner_gone && policy.owner_gone(owner));
+      });
   txn.commit();
   return counts;
 }
@@ -441,7 +548,7 @@ RecoverCounts Store::recover(double now) {
 CancelOutcome Store::cancel(const std::string& id, double now) {
   std::lock_guard<std::mutex> lock(impl_->write_mutex);
   sqlite3* db = impl_->writer;
-  WriteTxn txn(db);
+  WriteTxn txn(db, &impl_->disk_full);
   CancelOutcome out;
   auto job = job_where_id(db, id);
   if (!job) return out;
@@ -583,6 +690,29 @@ std::vector<double> Store::recent_plan_seconds(int n) const {
   std::vector<double> out;
   while (s.step()) out.push_back(s.real(0));
   return out;
+}
+
+bool Store::writable() {
+  if (!impl_->disk_full) return true;
+  std::lock_guard<std::mutex> lock(impl_->write_mutex);
+  const auto now = std::chrono::steady_clock::now();
+  if (now - impl_->last_probe < std::chrono::seconds(1)) return !impl_->disk_full;
+  impl_->last_probe = now;
+  sqlite3* db = impl_->writer;
+  try {
+    // Rewrites page 1 with what it holds: a WAL frame, so it needs room on the disk.
+    WriteTxn txn(db, &impl_->disk_full);
+    int64_t version = 0;
+    {
+      Stmt v(db, "PRAGMA user_version");
+      if (v.step()) version = v.integer(0);
+    }
+    exec(db, ("PRAGMA user_version = " + std::to_string(version)).c_str());
+    txn.commit();
+    impl_->disk_full = false;
+  } catch (const StoreError&) {
+  }
+  return !impl_->disk_full;
 }
 
 std::string Store::integrity_check() const {

@@ -26,8 +26,8 @@
 #include <sstream>
 #include <thread>
 
-#include "somaplan/server/exit_codes.h"
 #include "process.h"
+#include "somaplan/server/exit_codes.h"
 #include "support.h"
 
 namespace somaplan::test {
@@ -46,7 +46,7 @@ struct DaemonExit {
 };
 
 DaemonExit run_daemon(const std::string& data_dir, const std::vector<std::string>& extra,
-               double timeout_s = 20) {
+                      double timeout_s = 20) {
   fs::create_directories(data_dir);
   std::vector<std::string> args = {testing::bin("somaplan-daemon"), "--port", "0", "--data-dir",
                                    data_dir};
@@ -265,8 +265,8 @@ TEST(DataDirLock, RecoveryLeavesTheLeaseOfALiveOwnerOnTheSameDatabase) {
   const std::string id = r.body_json()["id"];
   ASSERT_TRUE(wait_until(
       [&] { return http(a.port, "GET", "/v1/jobs/" + id).body_json()["state"] == "running"; }, 10));
-  const DaemonExit b = run_daemon(dir.file("other"),
-                           {"--db", data + "/somaplan.db", "--port", std::to_string(a.port)}, 10);
+  const DaemonExit b = run_daemon(
+      dir.file("other"), {"--db", data + "/somaplan.db", "--port", std::to_string(a.port)}, 10);
   EXPECT_EQ(b.code, server::kExitFailure) << b.output;  // its port is taken
   std::this_thread::sleep_for(std::chrono::milliseconds(600));
   const json j = http(a.port, "GET", "/v1/jobs/" + id).body_json();
@@ -383,7 +383,8 @@ TEST(FullDisk, PostAnswers503WithRetryAfterAndKeepsEverythingAccepted) {
     ASSERT_EQ(r.status, 202) << r.body;
     accepted.push_back(r.body_json()["id"]);
   }
-  for (const auto& id : accepted) ASSERT_EQ(wait_for_job(d.port, id).value("state", ""), "succeeded");
+  for (const auto& id : accepted)
+    ASSERT_EQ(wait_for_job(d.port, id).value("state", ""), "succeeded");
   Filler filler(disk.path);
   ASSERT_TRUE(filler.full);
   for (int i = 10; i < 13; ++i) {

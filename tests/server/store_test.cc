@@ -92,19 +92,42 @@ TEST(Store, ExpiredLeasesAndStartUpRequeue) {
   s->submit(job("j3"), 0);
   s->lease_next("w", 100, 130);  // j1, expires at 130
   s->lease_next("w", 100, 500);  // j2
-  EXPECT_EQ(s->requeue_expired(200), 1);
+  EXPECT_EQ(s->requeue_expired(200).requeued, 1);
   EXPECT_EQ(s->job("j1")->state, "queued");
   EXPECT_EQ(s->job("j2")->state, "running");
   s->lease_next("w", 200, 500);  // j1 again (oldest queued)
   EXPECT_EQ(s->job("j1")->attempts, 2);
   s->cancel("j2", 250);  // running: only requested
   EXPECT_TRUE(s->cancel_requested("j2"));
-  const auto rec = s->recover(300);
+  const auto rec = s->recover(300, {[](const std::string&) { return true; }, 0});
   EXPECT_EQ(rec.requeued, 1);   // j1
   EXPECT_EQ(rec.cancelled, 1);  // j2 had a cancel request
   EXPECT_EQ(s->job("j1")->state, "queued");
   EXPECT_EQ(s->job("j2")->state, "cancelled");
   EXPECT_EQ(s->job("j3")->state, "queued");
+}
+
+TEST(Store, RecoveryLeavesLiveLeasesAndEndsJobsPastTheAttemptsCap) {
+  TempDir dir;
+  auto s = Store::open(dir.file("c.db"));
+  s->submit(job("j1"), 0);
+  s->submit(job("j2"), 0);
+  s->lease_next("alive/0", 100, 500);  // j1
+  s->lease_next("dead/0", 100, 500);   // j2
+  const storage::RecoverPolicy policy{[](const std::string& o) { return o == "dead/0"; }, 2};
+  auto rec = s->recover(200, policy);  // no lease has expired: only the dead owner's goes
+  EXPECT_EQ(rec.requeued, 1);
+  EXPECT_EQ(s->job("j1")->state, "running");
+  EXPECT_EQ(s->job("j2")->state, "queued");
+  s->lease_next("dead/0", 200, 500);  // j2, attempt 2 of 2
+  rec = s->recover(300, policy);
+  EXPECT_EQ(rec.failed, 1);
+  EXPECT_EQ(s->job("j2")->state, "failed");
+  EXPECT_NE(s->job("j2")->error_json.find("attempts_exhausted"), std::string::npos);
+  EXPECT_EQ(s->job("j1")->state, "running");
+  // An expired lease goes whoever holds it, and past the cap it fails too.
+  EXPECT_EQ(s->requeue_expired(600, 1).failed, 1);
+  EXPECT_EQ(s->job("j1")->state, "failed");
 }
 
 TEST(Store, DedupIdempotencyAndQueueLimit) {

@@ -22,7 +22,9 @@ struct DaemonConfig {
   double grace_s = 20;    // SIGTERM: how long running jobs may finish before requeue
   std::string port_file;  // write the bound port here once listening
   std::string log_level = "info";
+  double busy_timeout_s = 5;  // how long to wait for a database lock another process holds
   bool help = false;
+  bool integrity_check = false;  // --integrity-check: check the database, print, exit
 };
 
 class ConfigError : public std::runtime_error {

@@ -34,6 +34,7 @@ struct EngineConfig {
   int workers = 2;        // planning threads
   int max_queued = 1000;  // queued jobs beyond this: submit answers queue_full
   double lease_s = 30;    // a running job's lease; renewed every heartbeat
+  int max_attempts = 3;   // a job orphaned after this many starts ends failed, not requeued
   double heartbeat_s = 0.25;
   std::string worker_name = "worker";  // lease owner prefix (host:pid in the daemon)
 };
@@ -73,7 +74,9 @@ class Engine {
   Engine(const Engine&) = delete;
   Engine& operator=(const Engine&) = delete;
 
-  // Recovers orphaned running jobs (store.recover) and starts the workers and the monitor.
+  // Recovers orphaned running jobs (store.recover: expired leases, or leases whose owner's
+  // process is gone - lease_owner.h) and starts the workers and the monitor. Throws
+  // storage::StoreError, having started nothing.
   void start();
   // Stops taking jobs, waits up to grace_s for running ones, requeues the rest, joins threads.
   void drain(double grace_s);

@@ -5,13 +5,13 @@
 namespace somaplan::server {
 
 enum ExitCode : int {
-  kExitOk = 0,            // stopped cleanly (SIGTERM/SIGINT, drained)
-  kExitFailure = 1,       // any other start-up failure (for instance the port is taken)
-  kExitUsage = 2,         // bad flag, environment variable or config file
-  kExitStorage = 3,       // the database cannot be used: read-only, disk full, locked too long
-  kExitSchemaNewer = 4,   // the database was written by a newer somaplan
-  kExitDamaged = 5,       // the database is damaged, or missing/empty where one existed
-  kExitDataDirLocked = 6, // another daemon holds the data directory
+  kExitOk = 0,             // stopped cleanly (SIGTERM/SIGINT, drained)
+  kExitFailure = 1,        // any other start-up failure (for instance the port is taken)
+  kExitUsage = 2,          // bad flag, environment variable or config file
+  kExitStorage = 3,        // the database cannot be used: read-only, disk full, locked too long
+  kExitSchemaNewer = 4,    // the database was written by a newer somaplan
+  kExitDamaged = 5,        // the database is damaged, or missing/empty where one existed
+  kExitDataDirLocked = 6,  // another daemon holds the data directory
 };
 
 // "  0  stopped cleanly ...\n" lines for --help.

@@ -7,11 +7,17 @@
 //   concurrently with the writer.
 // - The queue never deletes a job when a worker takes it: lease_next() marks it running with a
 //   lease (owner + expiry). recover() at start-up and requeue_expired() put running jobs whose
-//   lease is gone back to queued, so every accepted job eventually finishes.
+//   lease is gone (expired, or its owner's process is gone) back to queued, so every accepted
+//   job eventually finishes - or, once it has been started max_attempts times, ends failed
+//   (attempts_exhausted), so a job that kills its daemon cannot loop forever.
+// - open() refuses a file it cannot trust: read-only, damaged (PRAGMA quick_check), or of a
+//   newer schema. Nothing is written to such a file.
 // - Schema changes are migrations keyed by PRAGMA user_version (schema.cc).
-// Errors from SQLite are StoreError (a bug or a broken disk, not bad input).
+// Errors from SQLite are StoreError (a bug or a broken disk, not bad input); fault() says which
+// kind, so that callers can answer a full disk differently from a bug.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -22,9 +28,25 @@
 
 namespace somaplan::storage {
 
+// What went wrong underneath, as far as the caller can act on it.
+enum class StoreFault {
+  other,         // a bug, an I/O error
+  read_only,     // the file (or its folder) cannot be written
+  full,          // the disk (or the file's size limit) is full: retry once there is room
+  busy,          // another process held a lock past the busy timeout
+  damaged,       // quick_check or SQLite found the file damaged, or it is not a database
+  schema_newer,  // written by a newer program (PRAGMA user_version above ours)
+  cannot_open,   // the file or its folder is missing or not accessible
+};
+
 class StoreError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit StoreError(const std::string& what, StoreFault fault = StoreFault::other)
+      : std::runtime_error(what), fault_(fault) {}
+  StoreFault fault() const { return fault_; }
+
+ private:
+  StoreFault fault_;
 };
 
 enum class SubmitKind {
@@ -56,12 +78,29 @@ struct JobFilter {
 struct RecoverCounts {
   int requeued = 0;
   int cancelled = 0;  // running with cancel requested: finished as cancelled
+  int failed = 0;     // started max_attempts times already: finished as failed
+};
+
+// Which running jobs recovery may take back.
+struct RecoverPolicy {
+  // True when the lease's owner can no longer renew it (its process is gone). A lease of an
+  // owner that may be alive is left until it expires. Empty = only expired leases.
+  std::function<bool(const std::string& owner)> owner_gone;
+  // A job orphaned after this many starts ends failed (attempts_exhausted); 0 = no cap.
+  int max_attempts = 0;
 };
 
 class Store {
  public:
-  // Opens (creating if needed) and migrates. busy_timeout_ms applies to every connection.
+  // Opens (creating if needed), checks (PRAGMA quick_check) and migrates. busy_timeout_ms
+  // applies to every connection. Throws StoreError: read_only, damaged, schema_newer, busy,
+  // full, cannot_open.
   static std::unique_ptr<Store> open(const std::string& path, int busy_timeout_ms = 5000);
+  // The whole-file PRAGMA integrity_check of the database at path, read-only (a daemon may be
+  // using it): "ok", or the problems found, one a line. Throws StoreError.
+  static std::string check_file(const std::string& path);
+  // PRAGMA user_version of the file at path, read-only; -1 when it cannot be read.
+  static int file_schema_version(const std::string& path);
   ~Store();
   Store(const Store&) = delete;
   Store& operator=(const Store&) = delete;
@@ -96,12 +135,13 @@ class Store {
   // Gives a running job back to the queue (drain at shutdown).
   bool requeue(const std::string& id, const std::string& owner);
 
-  // Running jobs whose lease expired before now go back to queued. Returns how many.
-  int requeue_expired(double now);
+  // Running jobs whose lease expired before now go back to queued (or end failed after
+  // max_attempts starts; 0 = no cap).
+  RecoverCounts requeue_expired(double now, int max_attempts = 0);
 
-  // Start-up: every running job is orphaned (one daemon per database): back to queued, or
-  // cancelled if a cancel had been requested.
-  RecoverCounts recover(double now);
+  // Start-up: running jobs whose lease expired or whose owner is gone go back to queued,
+  // cancelled if a cancel had been requested, failed after policy.max_attempts starts.
+  RecoverCounts recover(double now, const RecoverPolicy& policy);
 
   // Queued: cancelled at once. Running: cancel_requested set (the worker stops it). Terminal:
   // finished (nothing changes).
@@ -129,6 +169,9 @@ class Store {
   std::vector<double> recent_plan_seconds(int n) const;
   // "ok" when PRAGMA integrity_check says so, else its first message.
   std::string integrity_check() const;
+  // False while writes fail for want of space: after a write failed with StoreFault::full and
+  // until a small probe write succeeds (tried here, at most once a second).
+  bool writable();
 
  private:
   struct Impl;
