@@ -19,13 +19,25 @@ target_link_libraries(somaplan_fetch PUBLIC somaplan_planner somaplan_sha256 Boo
 add_executable(somaplan-client client/main.cc)
 target_link_libraries(somaplan-client PRIVATE somaplan_link somaplan_fetch)
 
+# The simulated work cell: the VAL II interpreter (val2/) and the world it drives (world/):
+# Eigen rigid transforms for locations, FCL for the swept collision checks.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fcl REQUIRED)
+add_library(somaplan_sim STATIC
+  adept_sim/val2/program.cc adept_sim/val2/interpreter.cc adept_sim/world/work_cell.cc
+  adept_sim/world/sweep.cc adept_sim/world/cell_world.cc adept_sim/world/run.cc)
+target_include_directories(somaplan_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(somaplan_sim PUBLIC somaplan_link somaplan_planner Eigen3::Eigen fcl)
+
 # The simulated controller: monitor/editor model, sessions with faults, pty and TCP endpoints,
-# EXECUTE through the VAL II parser and the plan checker.
+# EXECUTE on the simulated work cell (and the VAL II parser and plan checker as a second check),
+# `adept-sim run`.
 add_library(somaplan_adept_sim STATIC
   adept_sim/store.cc adept_sim/monitor.cc adept_sim/session.cc adept_sim/endpoints.cc
-  adept_sim/execute.cc)
+  adept_sim/execute.cc adept_sim/run_command.cc)
 target_include_directories(somaplan_adept_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(somaplan_adept_sim PUBLIC somaplan_link somaplan_planner Threads::Threads)
+target_link_libraries(somaplan_adept_sim PUBLIC somaplan_sim somaplan_link somaplan_planner
+                                                Threads::Threads)
 
 add_executable(adept-sim adept_sim/main.cc)
 target_link_libraries(adept-sim PRIVATE somaplan_adept_sim)

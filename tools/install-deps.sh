@@ -11,6 +11,7 @@ PACKAGES=(
   clang libclang-rt-14-dev          # libFuzzer for tools/fuzz.sh
   nodejs npm chromium               # the dashboard build and its browser tests
   curl wrk hyperfine                # the README's round trip and bench/ scripts
+  libfcl-dev                        # adept-sim's swept collision checks (issue 11)
 )
 
 missing=()

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <exception>
 
+#include "adept_sim/val2/program.h"
+#include "adept_sim/world/run.h"
 #include "link/module.h"
 #include "somaplan/check/check.h"
 #include "somaplan/core/errors.h"
@@ -72,43 +74,6 @@ bool can_execute() {
   return true;
 }
 
-namespace {
-
-// The robot knows its work cell (parts, presentations, settings) but not the intended
-// assembly. The program's final zvpaticube(centre, xlo, xhi, nx, ylo, yhi, ny, nz) states the
-// assemblage's bounding box about the centre cell; a box of that extent, centred on (0,0,0),
-// gives the parser its frame. The target the checker then holds the plan to is what the
-// program builds: the union of the final cells.
-Cells frame_box(const Val2Module& module, const std::string& program) {
-  const Val2Program* main = module.find(program);
-  if (!main) throw InputError("val2_plan", "", "no program named " + program);
-  for (const Val2Statement& st : main->body) {
-    if (st.keyword != "CALL") continue;
-    Val2Call call = parse_call(st);
-    if (call.program != "zvpaticube") continue;
-    if (call.args.size() < 8)
-      throw InputError("val2_plan", "line " + std::to_string(st.line),
-                       "zvpaticube needs 8 arguments");
-    auto num = [&](int i) { return call.args[i].number; };
-    const int xlo = static_cast<int>(std::lround(num(1) + 0.5));
-    const int xhi = static_cast<int>(std::lround(num(2) - 0.5));
-    const int ylo = static_cast<int>(std::lround(num(4) + 0.5));
-    const int yhi = static_cast<int>(std::lround(num(5) - 0.5));
-    const int nz = static_cast<int>(std::lround(num(7)));
-    if (xlo > xhi || ylo > yhi || nz < 1 || (xhi - xlo + 1) * (yhi - ylo + 1) * nz > 100000)
-      throw InputError("val2_plan", "line " + std::to_string(st.line),
-                       "zvpaticube states an empty or oversized assemblage");
-    Cells box;
-    for (int z = 0; z < nz; ++z)
-      for (int y = ylo; y <= yhi; ++y)
-        for (int x = xlo; x <= xhi; ++x) box.push_back({x, y, z});
-    return box;
-  }
-  throw InputError("val2_plan", "", "program " + program + " never calls zvpaticube");
-}
-
-}  // namespace
-
 std::vector<std::string> execute_stored(const ProgramStore& store, const std::string& name,
                                         const WorkCell& cell) {
   // The stored programs as one module, the executed one first.
@@ -120,15 +85,20 @@ std::vector<std::string> execute_stored(const ProgramStore& store, const std::st
     if (p.name != main->name) programs.push_back({p.name, p.params, p.body});
   try {
     const std::string text = link::module_text(programs);
-    Val2Header header;
-    header.parts = cell.parts;
-    header.layout = cell.layout;
-    header.robot = cell.robot;
-    header.target.name = main->name;
-    header.target.cells = frame_box(parse_val2(text), main->name);
-    Plan plan = plan_from_val2(text, header, main->name).plan;
-    plan.target.cells = assembled_cells(plan);
-    return replay_report(plan);
+    // The work cell is set up from the plan the program describes (which cubie each taught
+    // location stands over, which cells each part must end on); then the program itself runs.
+    const Plan plan = sim::plan_of_module(text, main->name, cell.parts, cell.layout, cell.robot);
+    sim::RunOptions options;
+    options.main = main->name;
+    options.locations_text = cell.locations_text;
+    options.locations_file = cell.locations_file;
+    const sim::RunResult run = sim::run_module(val2::parse_programs(text), plan, options);
+    std::vector<std::string> out = sim::report_lines(run);
+    if (!run.ok) return out;
+    // The second, separate check: the plan the calls describe, replayed against RULES.md.
+    if (std::optional<Violation> v = check_plan(plan))
+      return {"*Plan check: " + to_string(*v) + "*", "Program stopped"};
+    return out;
   } catch (const std::exception& e) {
     return {std::string("*Program error: ") + e.what() + "*"};
   }

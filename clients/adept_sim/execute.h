@@ -1,15 +1,17 @@
-// EXECUTE: what the robot does with a stored program. The program's calls are read back into
-// plan steps by the VAL II parser (val2_parse.h) and replayed in the plan checker's world
-// (check.h); the terminal then shows either the assembled shape layer by layer or the first
-// rule a step breaks, as the robot's terminal would print an error that stops a program.
+// EXECUTE: what the robot does with a stored program. The program runs, statement by statement,
+// on the simulated work cell (world/run.h: the VAL II interpreter, the tables, the parts, the
+// gripper, swept collision checks); the terminal then shows the assembled shape layer by layer or
+// the first fault (program, line, what), as the robot's terminal would print an error that stops
+// a program. As a second, separate check the program's calls are read back into plan steps
+// (val2_parse.h) and replayed in the plan checker's world (check.h).
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "adept_sim/store.h"
-#include "somaplan/plan/plan.h"
 #include "somaplan/geometry/robot.h"
+#include "somaplan/plan/plan.h"
 
 namespace somaplan::adept_sim {
 
@@ -32,11 +34,12 @@ struct WorkCell {
   PartSet parts;
   Layout layout;
   RobotSettings robot;
+  std::string locations_text, locations_file;  // taught locations over the defaults (--locations)
 };
 
-// The Executor of monitor.h: read the stored programs (name first, then every other one: the
-// behaviour library) back into plan steps and replay them. A program that does not read as a
-// plan prints "*Program error: ...*".
+// The Executor of monitor.h: run the stored program (name; every other stored program is there to
+// be called: the behaviour library) on the simulated work cell. A program that does not read as a
+// plan prints "*Program error: ...*"; a fault, "*program P, line N (...): what*".
 std::vector<std::string> execute_stored(const ProgramStore& store, const std::string& name,
                                         const WorkCell& cell);
 

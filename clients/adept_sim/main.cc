@@ -16,6 +16,7 @@
 #include "adept_sim/endpoints.h"
 #include "adept_sim/execute.h"
 #include "adept_sim/monitor.h"
+#include "adept_sim/run_command.h"
 #include "adept_sim/session.h"
 #include "adept_sim/store.h"
 #include "link/module.h"
@@ -32,6 +33,7 @@ namespace sim = somaplan::adept_sim;
 
 constexpr const char* kUsage =
     R"(usage: adept-sim [--pty] [--pty-link PATH] [--tcp-port N] [options]
+       adept-sim run MODULE.v2 [...]   execute a module offline (adept-sim run --help)
 
 A simulated Adept VAL II controller terminal: monitor prompt ". ", EDIT (editor prompt "  1? ",
 E to leave), LISTP, DIRECTORY, DELETE, RENAME new = old, EXECUTE.
@@ -46,6 +48,7 @@ programs and the work cell EXECUTE replays them in:
   --puzzle NAME         the parts on the bench (a shipped puzzle; default soma)
   --layout FILE         their presentations, JSON (default: RULES.md's default layout)
   --robot FILE          robot settings, JSON (default: RULES.md's defaults)
+  --locations FILE      taught locations and tables (docs/val2.md, "The work cell")
 faults (repeatable runs: --seed):
   --drop-rate R         probability that a typed character is lost (0..1)
   --corrupt-rate R      probability that a typed character arrives wrong (0..1)
@@ -70,7 +73,7 @@ struct Options {
   int lose_line = 0;
   std::string faults_on = "both";  // pty, tcp or both
   std::string puzzle = "soma";
-  std::string layout_file, robot_file;
+  std::string layout_file, robot_file, locations_file;
 };
 
 std::string read_text(const std::string& path) {
@@ -117,6 +120,8 @@ Options parse_options(int argc, char** argv) {
       o.layout_file = value();
     else if (a == "--robot")
       o.robot_file = value();
+    else if (a == "--locations")
+      o.locations_file = value();
     else if (a == "--lose-line")
       o.lose_line = static_cast<int>(somaplan::parse_integer_option(a, value(), 1, 1 << 30));
     else if (a == "--faults-on") {
@@ -156,6 +161,7 @@ void say(const std::string& line) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "run") return sim::run_command(argc - 1, argv + 1);
   Options options;
   try {
     options = parse_options(argc, argv);
@@ -197,6 +203,10 @@ int main(int argc, char** argv) {
     somaplan::validate_layout(cell.layout, cell.parts);
     if (!options.robot_file.empty())
       cell.robot = somaplan::robot_from_json(nlohmann::json::parse(read_text(options.robot_file)));
+    if (!options.locations_file.empty()) {
+      cell.locations_text = read_text(options.locations_file);
+      cell.locations_file = options.locations_file;
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "adept-sim: %s\n", e.what());
     return 2;

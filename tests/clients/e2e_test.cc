@@ -139,6 +139,8 @@ TEST(EndToEnd, ModuleOverPtyExecutesToTheFigure) {
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("Program completed"), std::string::npos) << r.out;
   EXPECT_EQ(assembled_from(r.out), cube()) << r.out;
+  // EXECUTE ran the program itself as motion on the simulated work cell (issue 11).
+  EXPECT_NE(r.out.find(" motions)"), std::string::npos) << r.out;
   EXPECT_EQ(directory_of(s), module_programs());
   // Not a terminal: plain progress lines, no bar.
   EXPECT_NE(r.err.find("somaplan-client: loading plan: "), std::string::npos) << r.err;
@@ -151,6 +153,7 @@ TEST(EndToEnd, ModuleOverTcpExecutesToTheFigureAndReloadReplaces) {
   Result r = run(client({"--tcp", where, "--execute"}), scratch("c2"));
   ASSERT_EQ(r.status, 0) << r.err << r.out;
   EXPECT_EQ(assembled_from(r.out), cube()) << r.out;
+  EXPECT_NE(r.out.find(" motions)"), std::string::npos) << r.out;
   // A second load replaces every program in place.
   Result again = run(client({"--tcp", where}), scratch("c2b"));
   ASSERT_EQ(again.status, 0) << again.err;

@@ -1,0 +1,132 @@
+// `adept-sim run`: the contract scripts rely on, through the real binaries (somaplan plan --val2
+// writes the module, adept-sim runs it).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "process.h"
+
+namespace somaplan::testing {
+namespace {
+
+struct Files {
+  std::string dir;
+  std::string module, shape, other_shape;
+};
+
+// The cube's module and shape files, made once.
+const Files& files() {
+  static const Files f = [] {
+    Files f;
+    f.dir = scratch_path("sim_cli");
+    std::filesystem::create_directories(f.dir);
+    f.module = f.dir + "/cube.v2";
+    Result r = run({bin("somaplan"), "plan", "--shape", "cube", "--val2", f.module},
+                   std::chrono::seconds(120));
+    EXPECT_EQ(r.status, 0) << r.err;
+    f.shape = f.dir + "/cube.txt";
+    std::ofstream(f.shape) << "###\n###\n###\n\n###\n###\n###\n\n###\n###\n###\n";
+    f.other_shape = f.dir + "/slab.txt";
+    std::ofstream(f.other_shape) << "#########\n#########\n#########\n";
+    return f;
+  }();
+  return f;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const std::string path = files().dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(SimCli, TheCubeModuleBuildsTheCube) {
+  Result r = run({bin("adept-sim"), "run", files().module, "--expect", files().shape});
+  EXPECT_EQ(r.status, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("Assembled: 27 cubies in 3 layers"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Program completed"), std::string::npos) << r.out;
+}
+
+TEST(SimCli, AnotherExpectedShapeIsADifference) {
+  Result r = run({bin("adept-sim"), "run", files().module, "--expect", files().other_shape});
+  EXPECT_EQ(r.status, 1) << r.err << r.out;
+  EXPECT_NE(r.err.find("the built figure is not"), std::string::npos) << r.err;
+}
+
+TEST(SimCli, AFaultIsExitOneWithProgramAndLine) {
+  std::string text = slurp(files().module);
+  const std::string from = "  clear = 4*cubit";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "  clear = 2*cubit");
+  Result r = run({bin("adept-sim"), "run", write("short_clear.v2", text)});
+  EXPECT_EQ(r.status, 1) << r.err << r.out;
+  EXPECT_NE(r.err.find("adept-sim: program "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(", line "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("collides"), std::string::npos) << r.err;
+}
+
+TEST(SimCli, AnInstructionOutsideTheSubsetIsExitOne) {
+  std::string text = slurp(files().module);
+  const std::string from = "  RELAX\n";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "  BREAK\n");
+  Result r = run({bin("adept-sim"), "run", write("break.v2", text)});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("instruction BREAK is not in the executed subset"), std::string::npos)
+      << r.err;
+}
+
+TEST(SimCli, UnreadableModuleOrFileIsExitTwo) {
+  EXPECT_EQ(run({bin("adept-sim"), "run", files().dir + "/missing.v2"}).status, 2);
+  EXPECT_EQ(run({bin("adept-sim"), "run", write("junk.v2", "not a module\n")}).status, 2);
+  EXPECT_EQ(
+      run({bin("adept-sim"), "run", files().module, "--expect", files().dir + "/none.txt"}).status,
+      2);
+  Result bad = run({bin("adept-sim"), "run", files().module, "--locations",
+                    write("bad.loc", "location b1 0 0 0 45\n")});
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("bad.loc, line 1"), std::string::npos) << bad.err;
+  EXPECT_EQ(run({bin("adept-sim"), "run"}).status, 2);
+}
+
+TEST(SimCli, ALocationsFileMovesTheCell) {
+  // The regrasp table taught somewhere else (and its surface with it): still the cube.
+  const std::string loc = write("moved.loc",
+                                "location table 300 600 0 90\n"
+                                "surface regrasp 150 450 450 750 0\n");
+  Result r =
+      run({bin("adept-sim"), "run", files().module, "--locations", loc, "--expect", files().shape});
+  EXPECT_EQ(r.status, 0) << r.err;
+  // A regrasp table with no surface under it: the part falls.
+  const std::string off = write("off.loc", "location table 300 600 0 0\n");
+  Result f = run({bin("adept-sim"), "run", files().module, "--locations", off});
+  EXPECT_EQ(f.status, 1) << f.err;
+  EXPECT_NE(f.err.find("lands on no table"), std::string::npos) << f.err;
+}
+
+TEST(SimCli, JsonTraceAndPerturbedRuns) {
+  Result r =
+      run({bin("adept-sim"), "run", files().module, "--json", "--perturb", "3", "--seed", "7"},
+          std::chrono::seconds(60));
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("runs"), 3);
+  EXPECT_EQ(j.at("results").size(), 3u);
+  EXPECT_EQ(j.at("results")[0].at("seed"), 7);
+  EXPECT_EQ(j.at("ok"), j.at("succeeded") == 3);
+  const nlohmann::json& events = j.at("trace").at("events");
+  ASSERT_GT(events.size(), 300u);
+  EXPECT_EQ(events[0].at("event"), "start");
+  int grips = 0, behaviours = 0;
+  for (const auto& e : events) {
+    grips += e.at("event") == "grip";
+    behaviours += e.at("event") == "behaviour";
+  }
+  EXPECT_GT(grips, 0);
+  EXPECT_GT(behaviours, 0);
+}
+
+}  // namespace
+}  // namespace somaplan::testing
