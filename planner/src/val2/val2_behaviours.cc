@@ -159,7 +159,9 @@ constexpr std::string_view kLibrary = R"VAL(.PROGRAM zjustz(loc, base, h)
 ;   nz: the number of layers.
 ; Every row of every layer is patted from both sides: the closed fingertips
 ;   start outside the box (beyond the pads' spread on the far side) and drive
-;   the outer faces to the box faces.
+;   the outer faces to the box faces. Each push runs along the fingers (the y
+;   pats with the wrist at roll 90, base:RZ(-90)), so that what meets the part is
+;   a fingertip's thin face: across the fingers, their width would overtravel.
 ; Input range: each part within its pads. Output: the pads closed on the outer faces.
   FOR zv.k = 0 TO nz-1
     zv.z = -(zv.k+0.5)*cubit
@@ -168,8 +170,8 @@ constexpr std::string_view kLibrary = R"VAL(.PROGRAM zjustz(loc, base, h)
       CALL zpush(base:TRANS(zv.j*cubit, xhi*cubit+(nx+1)*gap, zv.z), base:TRANS(zv.j*cubit, xhi*cubit, zv.z))
     END
     FOR zv.i = xlo+0.5 TO xhi-0.5
-      CALL zpush(base:TRANS(ylo*cubit-gap, zv.i*cubit, zv.z), base:TRANS(ylo*cubit, zv.i*cubit, zv.z))
-      CALL zpush(base:TRANS(yhi*cubit+(ny+1)*gap, zv.i*cubit, zv.z), base:TRANS(yhi*cubit, zv.i*cubit, zv.z))
+      CALL zpush(base:RZ(-90):TRANS(-zv.i*cubit, ylo*cubit-gap, zv.z), base:RZ(-90):TRANS(-zv.i*cubit, ylo*cubit, zv.z))
+      CALL zpush(base:RZ(-90):TRANS(-zv.i*cubit, yhi*cubit+(ny+1)*gap, zv.z), base:RZ(-90):TRANS(-zv.i*cubit, yhi*cubit, zv.z))
     END
   END
   OPENI
