@@ -282,9 +282,9 @@ TEST(Val2Emit, EverySettingIsSetOnceInSinit) {
 TEST(Val2Emit, BehavioursUseOnlyTheirParametersAndTheSettings) {
   const Plan plan = planned("cube").at(0);
   const Val2Module m = parse_val2(val2_for_plan(plan, plan.robot, true));
-  const std::set<std::string> words = {"SET",    "APPRO", "APPROS", "MOVES", "DEPARTS", "OPENI",
-                                       "CLOSEI", "CALL",  "TRANS",  "SHIFT", "BY",      "RZ",
-                                       "RY",     "IF",    "THEN",   "END",   "FOR",     "TO"};
+  const std::set<std::string> words = {
+      "SET",   "APPRO", "APPROS", "MOVE", "MOVES", "DEPARTS", "OPENI", "CLOSEI", "CALL", "TRANS",
+      "SHIFT", "BY",    "RZ",     "RY",   "IF",    "THEN",    "END",   "FOR",    "TO"};
   const std::set<std::string> settings = {"cubit", "gap", "depth", "spring", "drop", "clear"};
   const std::vector<std::string>& library = val2_library_programs();
   std::map<std::string, std::string> prefix_owner;

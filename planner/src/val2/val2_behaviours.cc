@@ -44,8 +44,10 @@ constexpr std::string_view kLibrary = R"VAL(.PROGRAM zjustz(loc, base, h)
 .PROGRAM zpush(from, to)
 ; The closed fingertips go down at from (approaching along the tool), slide to
 ; to, and depart. The primitive of every pat and of the last part's push.
+; The transfer to above from is a gross motion (APPRO: through the safe height),
+; not a straight line: from one site to the next it would cross the figure.
   CLOSEI
-  APPROS from, clear
+  APPRO from, clear
   MOVES from
   MOVES to
   DEPARTS clear
@@ -118,15 +120,18 @@ constexpr std::string_view kLibrary = R"VAL(.PROGRAM zjustz(loc, base, h)
   SET zm.put = base:TRANS(py*cubit, px*cubit, -(pz+0.5)*cubit):pr:pt:TRANS(0, 0, depth-0.5*cubit)
   SET zm.cub = base:TRANS(gy*cubit, gx*cubit, -(gz+0.5)*cubit):gr
   SET zm.get = zm.cub:gt:TRANS(0, 0, depth-0.5*cubit)
-; Put down: come down vertically to drop above the seat, release, withdraw.
-  MOVES SHIFT(zm.put BY 0, 0, clear)
+; Put down: transfer to clear above the seat (a gross motion, through the safe
+; height), come down vertically to drop above it, release, withdraw.
+  MOVE SHIFT(zm.put BY 0, 0, clear)
   MOVES SHIFT(zm.put BY 0, 0, drop)
   OPENI
   DEPARTS clear
-; Get: approach along the tool (horizontally when tilted), grasp, lift the part
-; clear (clear exceeds the part's largest extent), untilt about the cubie.
+; Get: go round to the approach (a gross motion: from above the part to beside
+; it a straight line would cut through it), approach along the tool
+; (horizontally when tilted), grasp, lift the part clear (clear exceeds the
+; part's largest extent), untilt about the cubie.
   OPENI
-  APPROS zm.get, clear
+  APPRO zm.get, clear
   MOVES zm.get
   CLOSEI
   MOVES SHIFT(zm.cub BY 0, 0, clear):gt:TRANS(0, 0, depth-0.5*cubit)
