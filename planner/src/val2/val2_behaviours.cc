@@ -151,8 +151,10 @@ constexpr std::string_view kLibrary = R"VAL(.PROGRAM zjustz(loc, base, h)
   IF sx <> 0 THEN
 ; The closed fingertips go down in the finger cell behind the part (free: the
 ; grip needed it), one cubit from the gripped cubie's centre, and drive half a
-; cubit to its face and one cubit further.
-    CALL zpush(loc:TRANS(0, -sx*cubit, 0), loc:TRANS(0, 0.5*sx*cubit, 0))
+; cubit to its face and one cubit further, less one pad: the fingertips'
+; half-thickness overtravels, and a part driven past its padded place meets a
+; diagonal neighbour (zvpaticube closes what is left).
+    CALL zpush(loc:TRANS(0, -sx*cubit, 0), loc:TRANS(0, sx*(0.5*cubit-gap), 0))
     OPENI
   END
 .END
