@@ -59,12 +59,12 @@ TEST(SimCli, AFaultIsExitOneWithProgramAndLine) {
   std::string text = slurp(files().module);
   const std::string from = "  clear = 4*cubit";
   ASSERT_NE(text.find(from), std::string::npos);
-  text.replace(text.find(from), from.size(), "  clear = 2*cubit");
+  text.replace(text.find(from), from.size(), "  clear = 1*cubit");
   Result r = run({bin("adept-sim"), "run", write("short_clear.v2", text)});
   EXPECT_EQ(r.status, 1) << r.err << r.out;
   EXPECT_NE(r.err.find("adept-sim: program "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(", line "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("collides"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" hits "), std::string::npos) << r.err;
 }
 
 TEST(SimCli, AnInstructionOutsideTheSubsetIsExitOne) {

@@ -87,7 +87,7 @@ std::vector<Mutation> mutations() {
        [](const std::string& t, const Plan&) {
          return replace(t, "  clear = 4*cubit", "  clear = 1*cubit");
        },
-       "collides"},
+       "hits"},
       {"no lift between the double grip's grasps",
        [](const std::string& t, const Plan&) {
          return replace(replace(t, "  DEPARTS depth\n", ""), "  MOVES SHIFT(loc BY 0, 0, depth)\n",
