@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <set>
 
@@ -70,7 +71,14 @@ bool displaced_pose_unstable(const Plan& plan) {
 bool diagonal_parts_named(const Plan& plan, const std::string& fault) {
   std::vector<const Step*> named;
   for (const Step& s : plan.steps)
-    if (fault.find(" " + s.part + " ") != std::string::npos) named.push_back(&s);
+    for (size_t at = fault.find(" " + s.part); at != std::string::npos;
+         at = fault.find(" " + s.part, at + 1)) {
+      const size_t end = at + 1 + s.part.size();
+      if (end == fault.size() || !std::isalnum(static_cast<unsigned char>(fault[end]))) {
+        named.push_back(&s);
+        break;
+      }
+    }
   for (const Step* p : named)
     for (const Step* q : named)
       if (p != q)

@@ -389,7 +389,8 @@ void CellWorld::release(const val2::Site& site) {
       const double d =
           penetration(fcl::Boxd(2 * f.half), tool_ * f.local, fcl::Boxd(2 * b.half), b.local);
       if (d > 0)
-        throw Fault(site, "opening, the " + f.name + " hits " + b.name + ", depth " +
+        throw Fault(site, "opening" + (part >= 0 ? " over " + parts_[part].name : std::string()) +
+                              ", the " + f.name + " hits " + b.name + ", depth " +
                               fmt(d + 2 * cell_.tolerances.contact_mm) + " mm");
     }
   }
