@@ -44,8 +44,10 @@ constexpr std::string_view kLibrary = R"VAL(.PROGRAM zjustz(loc, base, h)
 .PROGRAM zpush(from, to)
 ; The closed fingertips go down at from (approaching along the tool), slide to
 ; to, and depart. The primitive of every pat and of the last part's push.
+; The transfer to above from is a gross motion (APPRO: through the safe height),
+; not a straight line: from one site to the next it would cross the figure.
   CLOSEI
-  APPROS from, clear
+  APPRO from, clear
   MOVES from
   MOVES to
   DEPARTS clear
@@ -118,15 +120,18 @@ constexpr std::string_view kLibrary = R"VAL(.PROGRAM zjustz(loc, base, h)
   SET zm.put = base:TRANS(py*cubit, px*cubit, -(pz+0.5)*cubit):pr:pt:TRANS(0, 0, depth-0.5*cubit)
   SET zm.cub = base:TRANS(gy*cubit, gx*cubit, -(gz+0.5)*cubit):gr
   SET zm.get = zm.cub:gt:TRANS(0, 0, depth-0.5*cubit)
-; Put down: come down vertically to drop above the seat, release, withdraw.
-  MOVES SHIFT(zm.put BY 0, 0, clear)
+; Put down: transfer to clear above the seat (a gross motion, through the safe
+; height), come down vertically to drop above it, release, withdraw.
+  MOVE SHIFT(zm.put BY 0, 0, clear)
   MOVES SHIFT(zm.put BY 0, 0, drop)
   OPENI
   DEPARTS clear
-; Get: approach along the tool (horizontally when tilted), grasp, lift the part
-; clear (clear exceeds the part's largest extent), untilt about the cubie.
+; Get: go round to the approach (a gross motion: from above the part to beside
+; it a straight line would cut through it), approach along the tool
+; (horizontally when tilted), grasp, lift the part clear (clear exceeds the
+; part's largest extent), untilt about the cubie.
   OPENI
-  APPROS zm.get, clear
+  APPRO zm.get, clear
   MOVES zm.get
   CLOSEI
   MOVES SHIFT(zm.cub BY 0, 0, clear):gt:TRANS(0, 0, depth-0.5*cubit)
@@ -146,8 +151,10 @@ constexpr std::string_view kLibrary = R"VAL(.PROGRAM zjustz(loc, base, h)
   IF sx <> 0 THEN
 ; The closed fingertips go down in the finger cell behind the part (free: the
 ; grip needed it), one cubit from the gripped cubie's centre, and drive half a
-; cubit to its face and one cubit further.
-    CALL zpush(loc:TRANS(0, -sx*cubit, 0), loc:TRANS(0, 0.5*sx*cubit, 0))
+; cubit to its face and one cubit further, less one pad: the fingertips'
+; half-thickness overtravels, and a part driven past its padded place meets a
+; diagonal neighbour (zvpaticube closes what is left).
+    CALL zpush(loc:TRANS(0, -sx*cubit, 0), loc:TRANS(0, sx*(0.5*cubit-gap), 0))
     OPENI
   END
 .END
@@ -159,7 +166,9 @@ constexpr std::string_view kLibrary = R"VAL(.PROGRAM zjustz(loc, base, h)
 ;   nz: the number of layers.
 ; Every row of every layer is patted from both sides: the closed fingertips
 ;   start outside the box (beyond the pads' spread on the far side) and drive
-;   the outer faces to the box faces.
+;   the outer faces to the box faces. Each push runs along the fingers (the y
+;   pats with the wrist at roll 90, base:RZ(-90)), so that what meets the part is
+;   a fingertip's thin face: across the fingers, their width would overtravel.
 ; Input range: each part within its pads. Output: the pads closed on the outer faces.
   FOR zv.k = 0 TO nz-1
     zv.z = -(zv.k+0.5)*cubit
@@ -168,8 +177,8 @@ constexpr std::string_view kLibrary = R"VAL(.PROGRAM zjustz(loc, base, h)
       CALL zpush(base:TRANS(zv.j*cubit, xhi*cubit+(nx+1)*gap, zv.z), base:TRANS(zv.j*cubit, xhi*cubit, zv.z))
     END
     FOR zv.i = xlo+0.5 TO xhi-0.5
-      CALL zpush(base:TRANS(ylo*cubit-gap, zv.i*cubit, zv.z), base:TRANS(ylo*cubit, zv.i*cubit, zv.z))
-      CALL zpush(base:TRANS(yhi*cubit+(ny+1)*gap, zv.i*cubit, zv.z), base:TRANS(yhi*cubit, zv.i*cubit, zv.z))
+      CALL zpush(base:RZ(-90):TRANS(-zv.i*cubit, ylo*cubit-gap, zv.z), base:RZ(-90):TRANS(-zv.i*cubit, ylo*cubit, zv.z))
+      CALL zpush(base:RZ(-90):TRANS(-zv.i*cubit, yhi*cubit+(ny+1)*gap, zv.z), base:RZ(-90):TRANS(-zv.i*cubit, yhi*cubit, zv.z))
     END
   END
   OPENI
