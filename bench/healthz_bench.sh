@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# /healthz latency under load (issue 12 item 6), loopback only.
+#
+#   bench/healthz_bench.sh [BUILD_DIR] [DURATION_S]      (defaults: build, 10)
+#
+# Starts the daemon (fresh database, 2 workers, 2 I/O threads), plans the cube, then measures
+# /healthz with wrk (1 thread, 1 connection, --latency) three times in the same run:
+#   baseline  /healthz alone;
+#   flood     while a second wrk (2 threads, 50 connections) re-posts the solved cube
+#             (identical POST /v1/jobs: every one answered "existing");
+#   bedlam    while two Bedlam jobs (complete search) keep both workers busy.
+# Prints each p99 and its ratio to the baseline, the flood's requests/s, and PASS/FAIL against
+# the target (p99 under 10 ms). Figures vary with the machine's load: quote medians of runs.
+set -euo pipefail
+
+BUILD=${1:-build}
+DURATION=${2:-10}
+DAEMON="$BUILD/bin/somaplan-daemon"
+[ -x "$DAEMON" ] || { echo "no $DAEMON: build the somaplan-daemon target first" >&2; exit 2; }
+command -v wrk >/dev/null || { echo "wrk is not installed" >&2; exit 2; }
+
+WORK=$(mktemp -d)
+cleanup() {
+  [ -n "${FLOOD:-}" ] && kill "$FLOOD" 2>/dev/null || true
+  [ -n "${PID:-}" ] && kill -TERM "$PID" 2>/dev/null && wait "$PID" 2>/dev/null || true
+  rm -rf "$WORK"
+}
+trap cleanup EXIT
+
+"$DAEMON" --port 0 --port-file "$WORK/port" --data-dir "$WORK/data" --workers 2 \
+  --io-threads 2 --log-level warn --max-queued 100000 --grace 0 >"$WORK/daemon.log" 2>&1 &
+PID=$!
+for _ in $(seq 100); do [ -s "$WORK/port" ] && break; sleep 0.1; done
+PORT=$(cat "$WORK/port")
+BASE="http://127.0.0.1:$PORT"
+echo "daemon pid $PID on $BASE"
+
+json_field() { python3 -c "import sys, json; print(json.load(sys.stdin)$1)"; }
+post() { curl -s -X POST "$BASE/v1/jobs" -H 'Content-Type: application/json' -d "$1"; }
+state_of() { curl -s "$BASE/v1/jobs/$1" | json_field "['state']"; }
+
+CUBE='{"figure": "cube"}'
+JOB=$(post "$CUBE" | json_field "['id']")
+for _ in $(seq 600); do
+  case "$(state_of "$JOB")" in queued|running) sleep 0.05 ;; *) break ;; esac
+done
+[ "$(state_of "$JOB")" = succeeded ] || { echo "cube job did not succeed" >&2; exit 1; }
+
+# wrk's "99%" line in milliseconds.
+p99_ms() {
+  awk '$1 == "99%" {
+         v = $2; u = v; sub(/[0-9.]+/, "", u); sub(/[a-z]+$/, "", v);
+         f = (u == "us") ? 0.001 : (u == "ms") ? 1 : (u == "s") ? 1000 : (u == "m") ? 60000 : 1;
+         printf "%.3f\n", v * f }'
+}
+healthz() {  # label -> prints p99 ms, keeps wrk's output in $WORK/$label.txt
+  wrk -t1 -c1 -d"${DURATION}s" --latency "$BASE/healthz" >"$WORK/$1.txt"
+  p99_ms <"$WORK/$1.txt"
+}
+
+BASELINE=$(healthz baseline)
+
+cat >"$WORK/post.lua" <<LUA
+wrk.method = "POST"
+wrk.body = '$CUBE'
+wrk.headers["Content-Type"] = "application/json"
+LUA
+wrk -t2 -c50 -d"$((DURATION + 2))s" -s "$WORK/post.lua" "$BASE/v1/jobs" >"$WORK/flood_wrk.txt" &
+FLOOD=$!
+sleep 1
+FLOODED=$(healthz flood)
+wait "$FLOOD" || true
+FLOOD=
+FLOOD_RPS=$(awk '/Requests\/sec/ {print $2}' "$WORK/flood_wrk.txt")
+FLOOD_NON2XX=$(awk '/Non-2xx/ {print $5}' "$WORK/flood_wrk.txt")
+
+B1=$(post '{"figure": "bedlam", "options": {"boredom": false, "best_k": 16}}' | json_field "['id']")
+B2=$(post '{"figure": "bedlam", "options": {"boredom": false, "best_k": 15}}' | json_field "['id']")
+for _ in $(seq 100); do
+  [ "$(state_of "$B1")" = running ] && [ "$(state_of "$B2")" = running ] && break
+  sleep 0.1
+done
+BEDLAM=$(healthz bedlam)
+STILL="$(state_of "$B1") $(state_of "$B2")"
+curl -s -X DELETE "$BASE/v1/jobs/$B1" >/dev/null
+curl -s -X DELETE "$BASE/v1/jobs/$B2" >/dev/null
+
+echo
+printf "%-44s %10s %10s\n" "/healthz p99 (wrk -t1 -c1 -d${DURATION}s)" "ms" "x baseline"
+for row in "baseline:$BASELINE" "flood:$FLOODED" "bedlam:$BEDLAM"; do
+  label=${row%%:*} v=${row#*:}
+  case $label in
+    baseline) what="alone" ;;
+    flood) what="identical-POST flood (wrk -t2 -c50)" ;;
+    bedlam) what="two Bedlam jobs running ($STILL)" ;;
+  esac
+  printf "%-44s %10s %10s\n" "$what" "$v" "$(awk -v a="$v" -v b="$BASELINE" 'BEGIN { printf "%.2f", (b > 0) ? a / b : 0 }')"
+done
+echo "flood: ${FLOOD_RPS} POST/s, non-2xx: ${FLOOD_NON2XX:-0}"
+verdict=PASS
+for v in "$FLOODED" "$BEDLAM"; do
+  awk -v a="$v" 'BEGIN { exit !(a < 10) }' || verdict=FAIL
+done
+echo "target /healthz p99 < 10 ms under both loads: $verdict"
