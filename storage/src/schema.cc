@@ -63,6 +63,16 @@ CREATE TABLE solutions (
     R"sql(
 ALTER TABLE jobs ADD COLUMN outcome_json TEXT NOT NULL DEFAULT '';
 )sql",
+    // issue 12b: who submitted a job (the fair share of queue slots), plans that refer to a
+    // stored plan instead of copying it (a cached answer), and the indexes retention and twin
+    // lookups use.
+    R"sql(
+ALTER TABLE jobs ADD COLUMN client TEXT NOT NULL DEFAULT '';
+CREATE INDEX jobs_by_client ON jobs(client, state);
+ALTER TABLE plans ADD COLUMN source_plan TEXT NOT NULL DEFAULT '';
+ALTER TABLE plans ADD COLUMN transform_json TEXT NOT NULL DEFAULT '';
+CREATE INDEX plans_by_source ON plans(source_plan);
+)sql",
 };
 
 void exec(sqlite3* db, const char* sql) {

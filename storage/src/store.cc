@@ -118,7 +118,7 @@ constexpr const char* kJobColumns =
     "seq, id, state, request_json, input_key, exact_key, shape_hash, idem_key, idem_body, "
     "created_at, started_at, finished_at, lease_owner, lease_expires, stage, "
     "solutions_examined, plans_found, attempts, cancel_requested, error_json, source_job, "
-    "outcome_json";
+    "outcome_json, client";
 
 JobRecord read_job(const Stmt& s) {
   JobRecord j;
@@ -144,10 +144,12 @@ JobRecord read_job(const Stmt& s) {
   j.error_json = s.text(19);
   j.source_job = s.text(20);
   j.outcome_json = s.text(21);
+  j.client = s.text(22);
   return j;
 }
 
-constexpr const char* kPlanColumns = "seq, id, job_id, shape_hash, rank, plan_json, created_at";
+constexpr const char* kPlanColumns =
+    "seq, id, job_id, shape_hash, rank, plan_json, created_at, source_plan, transform_json";
 
 PlanRecord read_plan(const Stmt& s) {
   PlanRecord p;
@@ -158,6 +160,8 @@ PlanRecord read_plan(const Stmt& s) {
   p.rank = static_cast<int>(s.integer(4));
   p.plan_json = s.text(5);
   p.created_at = s.real(6);
+  p.source_plan = s.text(7);
+  p.transform_json = s.text(8);
   return p;
 }
 
@@ -174,15 +178,18 @@ std::optional<JobRecord> job_where_id(sqlite3* db, const std::string& id) {
 
 void insert_plans(sqlite3* db, const std::vector<PlanRecord>& plans) {
   for (const PlanRecord& p : plans) {
+    // A plan that refers to a stored one keeps only the reference: the JSON is derived on read.
     Stmt s(db,
-           "INSERT INTO plans (id, job_id, shape_hash, rank, plan_json, created_at) "
-           "VALUES (?, ?, ?, ?, ?, ?)");
+           "INSERT INTO plans (id, job_id, shape_hash, rank, plan_json, created_at, source_plan, "
+           "transform_json) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
     s.bind(p.id)
         .bind(p.job_id)
         .bind(p.shape_hash)
         .bind(p.rank)
-        .bind(p.plan_json)
-        .bind(p.created_at);
+        .bind(p.source_plan.empty() ? p.plan_json : std::string())
+        .bind(p.created_at)
+        .bind(p.source_plan)
+        .bind(p.transform_json);
     s.run();
   }
 }
@@ -198,6 +205,54 @@ void insert_solutions(sqlite3* db, const std::vector<SolutionRecord>& solutions)
   }
 }
 
+// What submit() answers without inserting, in this order: a used Idempotency-Key (replay or
+// conflict), an identical request's live job (existing), a full queue, a client at its share.
+// Every insert counts against the limits, whatever state the new job starts in.
+std::optional<SubmitOutcome> classify(sqlite3* db, const JobRecord& job,
+                                      const SubmitLimits& limits) {
+  SubmitOutcome out;
+  if (!job.idem_key.empty()) {
+    Stmt s(db, sql("SELECT ", kJobColumns, " FROM jobs WHERE idem_key = ?").c_str());
+    s.bind(job.idem_key);
+    if (s.step()) {
+      out.job = read_job(s);
+      out.kind = out.job.idem_body == job.idem_body ? SubmitKind::idempotent_replay
+                                                    : SubmitKind::idempotent_conflict;
+      return out;
+    }
+  }
+  {
+    Stmt s(db, sql("SELECT ", kJobColumns,
+                   " FROM jobs WHERE exact_key = ? AND state NOT IN ('failed', 'cancelled') "
+                   "ORDER BY seq DESC LIMIT 1")
+                   .c_str());
+    s.bind(job.exact_key);
+    if (s.step()) {
+      out.job = read_job(s);
+      out.kind = SubmitKind::existing;
+      return out;
+    }
+  }
+  if (limits.max_queued > 0) {
+    Stmt s(db, "SELECT COUNT(*) FROM jobs WHERE state = 'queued'");
+    s.step();
+    if (s.integer(0) >= limits.max_queued) {
+      out.kind = SubmitKind::queue_full;
+      return out;
+    }
+  }
+  if (limits.per_client > 0 && !job.client.empty()) {
+    Stmt s(db, "SELECT COUNT(*) FROM jobs WHERE client = ? AND state = 'queued'");
+    s.bind(job.client);
+    s.step();
+    if (s.integer(0) >= limits.per_client) {
+      out.kind = SubmitKind::client_share_full;
+      return out;
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 // Read connections are opened on demand and returned to a free list; at most as many exist as
@@ -209,6 +264,19 @@ struct Store::Impl {
   sqlite3* writer = nullptr;
   std::mutex pool_mutex;
   std::vector<sqlite3*> free_readers;
+  PlanResolver resolver;  // set once before reads (set_plan_resolver)
+
+  // A referring plan gets its JSON derived from the stored plan it refers to.
+  void resolve(sqlite3* db, PlanRecord& p) const {
+    if (p.source_plan.empty() || !resolver) return;
+    Stmt s(db, "SELECT plan_json, source_plan FROM plans WHERE id = ?");
+    s.bind(p.source_plan);
+    if (!s.step()) throw StoreError("plan " + p.id + " refers to missing plan " + p.source_plan);
+    if (!s.text(1).empty())
+      throw StoreError("plan " + p.id + " refers to plan " + p.source_plan +
+                       ", itself a reference");
+    p.plan_json = resolver(s.text(0), p.transform_json);
+  }
 
   ~Impl() {
     for (sqlite3* db : free_readers) sqlite3_close(db);
@@ -269,50 +337,34 @@ int Store::schema_version() const {
 
 SubmitOutcome Store::submit(JobRecord job, int max_queued, const std::vector<PlanRecord>& plans,
                             const std::vector<SolutionRecord>& solutions) {
+  return submit(std::move(job), SubmitLimits{max_queued, 0}, plans, solutions);
+}
+
+std::optional<SubmitOutcome> Store::precheck(const JobRecord& job,
+                                             const SubmitLimits& limits) const {
+  Impl::Reader r(*impl_);
+  return classify(r.db(), job, limits);
+}
+
+SubmitOutcome Store::submit(JobRecord job, const SubmitLimits& limits,
+                            const std::vector<PlanRecord>& plans,
+                            const std::vector<SolutionRecord>& solutions) {
   std::lock_guard<std::mutex> lock(impl_->write_mutex);
   sqlite3* db = impl_->writer;
   WriteTxn txn(db);
+  if (auto known = classify(db, job, limits)) return *known;
   SubmitOutcome out;
-  if (!job.idem_key.empty()) {
-    Stmt s(db, sql("SELECT ", kJobColumns, " FROM jobs WHERE idem_key = ?").c_str());
-    s.bind(job.idem_key);
-    if (s.step()) {
-      out.job = read_job(s);
-      out.kind = out.job.idem_body == job.idem_body ? SubmitKind::idempotent_replay
-                                                    : SubmitKind::idempotent_conflict;
-      return out;
-    }
-  }
-  {
-    Stmt s(db, sql("SELECT ", kJobColumns,
-                   " FROM jobs WHERE exact_key = ? AND state NOT IN ('failed', 'cancelled') "
-                   "ORDER BY seq DESC LIMIT 1")
-                   .c_str());
-    s.bind(job.exact_key);
-    if (s.step()) {
-      out.job = read_job(s);
-      out.kind = SubmitKind::existing;
-      return out;
-    }
-  }
-  if (job.state == kQueued && max_queued > 0) {
-    Stmt s(db, "SELECT COUNT(*) FROM jobs WHERE state = 'queued'");
-    s.step();
-    if (s.integer(0) >= max_queued) {
-      out.kind = SubmitKind::queue_full;
-      return out;
-    }
-  }
   {
     Stmt s(db,
            "INSERT INTO jobs (id, state, request_json, input_key, exact_key, shape_hash, idem_key, "
            "idem_body, created_at, started_at, finished_at, stage, solutions_examined, "
-           "plans_found, error_json, source_job) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-           "?, ?)");
+           "plans_found, error_json, source_job, client) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+           "?, ?, ?, ?, ?, ?)");
     s.bind(job.id).bind(job.state).bind(job.request_json).bind(job.input_key).bind(job.exact_key);
     s.bind(job.shape_hash).bind_null_if_empty(job.idem_key).bind_null_if_empty(job.idem_body);
     s.bind(job.created_at).bind(job.started_at).bind(job.finished_at).bind(job.stage);
     s.bind(job.solutions_examined).bind(job.plans_found).bind(job.error_json).bind(job.source_job);
+    s.bind(job.client);
     s.run();
   }
   insert_plans(db, plans);
@@ -330,7 +382,10 @@ std::optional<JobRecord> Store::lease_next(const std::string& owner, double now,
   WriteTxn txn(db);
   std::string id;
   {
-    Stmt s(db, "SELECT id FROM jobs WHERE state = 'queued' ORDER BY seq LIMIT 1");
+    // A twin of a running job waits: when the original ends, the twin is answered from it.
+    Stmt s(db,
+           "SELECT id FROM jobs q WHERE state = 'queued' AND NOT EXISTS (SELECT 1 FROM jobs r "
+           "WHERE r.input_key = q.input_key AND r.state = 'running') ORDER BY seq LIMIT 1");
     if (!s.step()) return std::nullopt;
     id = s.text(0);
   }
@@ -465,6 +520,41 @@ CancelOutcome Store::cancel(const std::string& id, double now) {
   return out;
 }
 
+int Store::prune(const RetentionPolicy& policy) {
+  if (policy.finished_before <= 0 && policy.keep_jobs <= 0) return 0;
+  std::lock_guard<std::mutex> lock(impl_->write_mutex);
+  sqlite3* db = impl_->writer;
+  WriteTxn txn(db);
+  exec(db, "CREATE TEMP TABLE IF NOT EXISTS prune_ids (id TEXT PRIMARY KEY)");
+  exec(db, "DELETE FROM temp.prune_ids");
+  {
+    // Finished, and old or beyond the newest keep_jobs finished ones; but never a job one of
+    // whose plans another plan refers to (it goes once the referring job has gone).
+    Stmt s(db,
+           "INSERT INTO temp.prune_ids (id) SELECT j.id FROM jobs j "
+           "WHERE j.state IN ('succeeded', 'no_plan', 'bored', 'failed', 'cancelled') "
+           "AND ((? > 0 AND j.finished_at < ?) OR (? > 0 AND j.seq < (SELECT f.seq FROM jobs f "
+           "WHERE f.state IN ('succeeded', 'no_plan', 'bored', 'failed', 'cancelled') "
+           "ORDER BY f.seq DESC LIMIT 1 OFFSET ? - 1))) "
+           "AND NOT EXISTS (SELECT 1 FROM plans p JOIN plans r ON r.source_plan = p.id "
+           "WHERE p.job_id = j.id) ORDER BY j.seq LIMIT ?");
+    s.bind(policy.finished_before).bind(policy.finished_before);
+    s.bind(policy.keep_jobs).bind(policy.keep_jobs).bind(policy.batch);
+    s.run();
+  }
+  exec(db, "DELETE FROM solutions WHERE job_id IN (SELECT id FROM temp.prune_ids)");
+  exec(db, "DELETE FROM plans WHERE job_id IN (SELECT id FROM temp.prune_ids)");
+  exec(db, "DELETE FROM jobs WHERE id IN (SELECT id FROM temp.prune_ids)");
+  const int n = sqlite3_changes(db);
+  exec(db, "DELETE FROM temp.prune_ids");
+  txn.commit();
+  return n;
+}
+
+void Store::set_plan_resolver(PlanResolver resolver) {
+  impl_->resolver = std::move(resolver);
+}
+
 std::optional<JobRecord> Store::job(const std::string& id) const {
   Impl::Reader r(*impl_);
   return job_where_id(r.db(), id);
@@ -492,6 +582,17 @@ std::optional<JobRecord> Store::succeeded_by_input_key(const std::string& input_
   return read_job(s);
 }
 
+std::optional<JobRecord> Store::no_plan_by_input_key(const std::string& input_key) const {
+  Impl::Reader r(*impl_);
+  Stmt s(r.db(), sql("SELECT ", kJobColumns,
+                     " FROM jobs WHERE input_key = ? AND state = 'no_plan' AND source_job = '' "
+                     "ORDER BY seq DESC LIMIT 1")
+                     .c_str());
+  s.bind(input_key);
+  if (!s.step()) return std::nullopt;
+  return read_job(s);
+}
+
 bool Store::cancel_requested(const std::string& id) const {
   Impl::Reader r(*impl_);
   Stmt s(r.db(), "SELECT cancel_requested FROM jobs WHERE id = ?");
@@ -504,16 +605,20 @@ std::optional<PlanRecord> Store::plan(const std::string& id) const {
   Stmt s(r.db(), sql("SELECT ", kPlanColumns, " FROM plans WHERE id = ?").c_str());
   s.bind(id);
   if (!s.step()) return std::nullopt;
-  return read_plan(s);
+  PlanRecord p = read_plan(s);
+  impl_->resolve(r.db(), p);
+  return p;
 }
 
-std::vector<PlanRecord> Store::plans_of_job(const std::string& job_id) const {
+std::vector<PlanRecord> Store::plans_of_job(const std::string& job_id, bool derive) const {
   Impl::Reader r(*impl_);
   Stmt s(r.db(),
          sql("SELECT ", kPlanColumns, " FROM plans WHERE job_id = ? ORDER BY rank").c_str());
   s.bind(job_id);
   std::vector<PlanRecord> out;
   while (s.step()) out.push_back(read_plan(s));
+  if (derive)
+    for (PlanRecord& p : out) impl_->resolve(r.db(), p);
   return out;
 }
 
@@ -526,6 +631,7 @@ std::vector<PlanRecord> Store::plans_of_shape(const std::string& shape_hash, int
   s.bind(shape_hash).bind(after_seq).bind(limit);
   std::vector<PlanRecord> out;
   while (s.step()) out.push_back(read_plan(s));
+  for (PlanRecord& p : out) impl_->resolve(r.db(), p);
   return out;
 }
 

@@ -42,6 +42,7 @@ struct JobRecord {
   // The planner's account of a finished run: solutions examined, bored, failures by reason
   // (assembly.h Failure), plans refused. "" before a run ends or when answered from the cache.
   std::string outcome_json;
+  std::string client;  // who submitted it ("token:..." or "addr:..."; "" = not known)
 };
 
 struct PlanRecord {
@@ -52,6 +53,11 @@ struct PlanRecord {
   int rank = 0;  // 0 = best
   std::string plan_json;
   double created_at = 0;
+  // A plan that refers to a stored one instead of copying it: the stored plan's id and how to
+  // derive this plan from it (opaque to the store; see Store::set_plan_resolver). Reads return
+  // plan_json derived; writes store only the reference when source_plan is set.
+  std::string source_plan;
+  std::string transform_json;
 };
 
 // One fixed-position solution of a shape, as the final cells of each part (JSON text,

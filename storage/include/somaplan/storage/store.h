@@ -8,10 +8,15 @@
 // - The queue never deletes a job when a worker takes it: lease_next() marks it running with a
 //   lease (owner + expiry). recover() at start-up and requeue_expired() put running jobs whose
 //   lease is gone back to queued, so every accepted job eventually finishes.
+// - lease_next() does not hand out a twin: a queued job whose input_key is already running waits
+//   for that job (it is then answered from the original's plans, not planned again).
+// - Retention: prune() deletes finished jobs by age and count, with their plans and solutions,
+//   but never a job another stored plan refers to (source_plan), nor a queued or running job.
 // - Schema changes are migrations keyed by PRAGMA user_version (schema.cc).
 // Errors from SQLite are StoreError (a bug or a broken disk, not bad input).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -33,7 +38,29 @@ enum class SubmitKind {
   idempotent_replay,    // same Idempotency-Key, same body: the job it created
   idempotent_conflict,  // same Idempotency-Key, different body
   queue_full,           // too many queued jobs; nothing inserted
+  client_share_full,    // this client holds its share of the queued jobs; nothing inserted
 };
+
+// What an insert must leave room for. Every insert counts, a job answered from the cache as
+// much as a queued one: while max_queued jobs are queued nothing is inserted, and while a client
+// has per_client jobs queued nothing of that client's is. 0 = no limit.
+struct SubmitLimits {
+  int max_queued = 0;
+  int per_client = 0;
+};
+
+// Finished jobs kept: none that finished before finished_before (0 = no age limit), and only the
+// newest keep_jobs finished ones (0 = no count limit). At most batch jobs go per call.
+struct RetentionPolicy {
+  double finished_before = 0;
+  int keep_jobs = 0;
+  int batch = 500;
+};
+
+// Derives a referring plan's JSON from its source plan's JSON and its transform_json. Throws on
+// a transform it cannot apply.
+using PlanResolver =
+    std::function<std::string(const std::string& source_json, const std::string& transform_json)>;
 
 struct SubmitOutcome {
   SubmitKind kind = SubmitKind::created;
@@ -77,9 +104,16 @@ class Store {
   // solutions (for a job answered from the cache) go in the same transaction.
   SubmitOutcome submit(JobRecord job, int max_queued, const std::vector<PlanRecord>& plans = {},
                        const std::vector<SolutionRecord>& solutions = {});
+  SubmitOutcome submit(JobRecord job, const SubmitLimits& limits,
+                       const std::vector<PlanRecord>& plans = {},
+                       const std::vector<SolutionRecord>& solutions = {});
+  // What submit() would answer without inserting, read without the writer (so without waiting
+  // for it): the replay, conflict, existing job or limit; nullopt when submit would insert.
+  // submit() decides again inside its transaction.
+  std::optional<SubmitOutcome> precheck(const JobRecord& job, const SubmitLimits& limits) const;
 
-  // Takes the oldest queued job: state running, lease to owner until lease_expires, attempts+1,
-  // started_at = now.
+  // Takes the oldest queued job that is not a twin of a running one (same input_key): state
+  // running, lease to owner until lease_expires, attempts+1, started_at = now.
   std::optional<JobRecord> lease_next(const std::string& owner, double now, double lease_expires);
 
   // Progress while running; also extends the lease. False when the lease is no longer owner's.
@@ -107,15 +141,26 @@ class Store {
   // finished (nothing changes).
   CancelOutcome cancel(const std::string& id, double now);
 
+  // Deletes finished jobs outside the policy (see RetentionPolicy), oldest first, with their
+  // plans and solutions. Returns how many jobs were deleted.
+  int prune(const RetentionPolicy& policy);
+
+  // Installed once, before any read: how reads derive a referring plan (source_plan set).
+  // Without one, such a plan reads with an empty plan_json.
+  void set_plan_resolver(PlanResolver resolver);
+
   // --- reads (concurrent) ---
   std::optional<JobRecord> job(const std::string& id) const;
   std::vector<JobRecord> jobs(const JobFilter& filter) const;
   // The newest succeeded job with this input_key (the cache), if any.
   std::optional<JobRecord> succeeded_by_input_key(const std::string& input_key) const;
+  // The newest job with this input_key that ended no_plan after a complete run (no source_job).
+  std::optional<JobRecord> no_plan_by_input_key(const std::string& input_key) const;
   bool cancel_requested(const std::string& id) const;
 
   std::optional<PlanRecord> plan(const std::string& id) const;
-  std::vector<PlanRecord> plans_of_job(const std::string& job_id) const;
+  // derive = false: referring plans come back with plan_json "" (when only ids are wanted).
+  std::vector<PlanRecord> plans_of_job(const std::string& job_id, bool derive = true) const;
   // Plans of a shape in insertion order; after_seq is the paging cursor (0 = from the start).
   std::vector<PlanRecord> plans_of_shape(const std::string& shape_hash, int64_t after_seq,
                                          int limit) const;
