@@ -3,7 +3,7 @@
 find_package(Boost 1.81 REQUIRED)
 find_package(spdlog REQUIRED)
 
-add_library(somaplan_engine STATIC src/engine.cc)
+add_library(somaplan_engine STATIC src/engine.cc src/compute_pool.cc)
 target_include_directories(somaplan_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(somaplan_engine PUBLIC somaplan_api somaplan_planner somaplan_storage
                                              spdlog::spdlog nlohmann_json::nlohmann_json

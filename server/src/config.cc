@@ -38,6 +38,15 @@ double to_seconds(const std::string& v) {
   return x;
 }
 
+double to_number(const std::string& v, double lo, double hi, const char* what) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end || !(x >= lo) || !(x <= hi))
+    throw ConfigError("expected " + std::string(what) + " from " + std::to_string(lo) + " to " +
+                      std::to_string(hi) + ", got \"" + v + "\"");
+  return x;
+}
+
 bool to_bool(const std::string& v) {
   if (v == "1" || v == "true" || v == "yes" || v == "on") return true;
   if (v == "0" || v == "false" || v == "no" || v == "off") return false;
@@ -63,6 +72,31 @@ const std::vector<Setting>& settings() {
       {"max-queued", "queued jobs before 429 (default 1000)",
        [](DaemonConfig& c, const std::string& v) {
          c.engine.max_queued = int(to_integer(v, 1, 10000000));
+       }},
+      {"client-share",
+       "of max-queued, the most one client (token, else address) may hold (default 0.5)",
+       [](DaemonConfig& c, const std::string& v) {
+         c.engine.client_share = to_number(v, 0.000001, 1, "a fraction");
+       }},
+      {"handler-threads", "threads answering requests off the I/O threads (default 4)",
+       [](DaemonConfig& c, const std::string& v) {
+         c.listener.handler_threads = int(to_integer(v, 1, 256));
+       }},
+      {"cache-threads", "threads moving and checking cached plans (default 1)",
+       [](DaemonConfig& c, const std::string& v) {
+         c.engine.cache_threads = int(to_integer(v, 1, 256));
+       }},
+      {"retain-age", "seconds a finished job is kept (default 2592000 = 30 days; 0 = no limit)",
+       [](DaemonConfig& c, const std::string& v) {
+         c.engine.retain_age_s = to_number(v, 0, 1e10, "seconds");
+       }},
+      {"retain-jobs", "finished jobs kept, newest first (default 100000; 0 = no limit)",
+       [](DaemonConfig& c, const std::string& v) {
+         c.engine.retain_jobs = int(to_integer(v, 0, 1000000000));
+       }},
+      {"prune-interval", "seconds between retention passes (default 60)",
+       [](DaemonConfig& c, const std::string& v) {
+         c.engine.prune_interval_s = to_number(v, 0.01, 1e6, "seconds");
        }},
       {"body-limit", "largest request body in bytes (default 262144)",
        [](DaemonConfig& c, const std::string& v) {

@@ -2,15 +2,17 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
+#include <future>
 #include <random>
 
+#include "somaplan/api/sha256.h"
+#include "somaplan/assemble/plan_transform.h"
 #include "somaplan/check/check.h"
 #include "somaplan/core/errors.h"
 #include "somaplan/input/io.h"
 #include "somaplan/plan/plan_json.h"
-#include "somaplan/assemble/plan_transform.h"
-#include "somaplan/api/sha256.h"
 
 namespace somaplan::server {
 
@@ -70,7 +72,25 @@ std::string error_json(const std::string& code, const std::string& message,
       -1, ' ', false, json::error_handler_t::replace);
 }
 
+json move_json(const TableMove& m, const std::string& name) {
+  return {{"quarter_turns", m.quarter_turns},
+          {"offset", {m.offset.x, m.offset.y, m.offset.z}},
+          {"name", name}};
+}
+
 }  // namespace
+
+std::string moved_plan_json(const std::string& source_json, const std::string& transform_json) {
+  const json t = json::parse(transform_json);
+  TableMove m;
+  m.quarter_turns = t.at("quarter_turns").get<int>();
+  const json& o = t.at("offset");
+  m.offset = Cell{o.at(0).get<int>(), o.at(1).get<int>(), o.at(2).get<int>()};
+  auto plan = move_plan(plan_from_json(json::parse(source_json)), m);
+  if (!plan) throw std::runtime_error("a stored plan cannot be moved (assign_pads found a cycle)");
+  plan->target.name = t.value("name", "");
+  return plan_to_json(*plan).dump();
+}
 
 std::vector<SolutionRecord> solutions_of_plans(const std::vector<Plan>& plans,
                                                const std::vector<std::string>& plan_ids,
@@ -99,6 +119,18 @@ Engine::Engine(storage::Store& store, EngineConfig config)
     : store_(store), config_(std::move(config)) {
   std::random_device rd;
   id_state_ = (uint64_t(rd()) << 32) ^ rd() ^ uint64_t(unix_now() * 1e6);
+  store_.set_plan_resolver(moved_plan_json);
+  cache_pool_ = std::make_unique<ComputePool>(
+      config_.cache_threads, static_cast<size_t>(std::max(1, config_.cache_backlog)));
+}
+
+int Engine::client_queue_share() const {
+  if (config_.max_queued <= 0) return 0;
+  return std::max(1, static_cast<int>(config_.max_queued * config_.client_share));
+}
+
+storage::SubmitLimits Engine::submit_limits() const {
+  return {config_.max_queued, client_queue_share()};
 }
 
 Engine::~Engine() {
@@ -181,6 +213,7 @@ bool Engine::answer_from_cache(const JobSpec& spec, const JobKeys& keys, const s
   std::vector<std::string> ids;
   const double now = unix_now();
   for (const PlanRecord& rec : store_.plans_of_job(source->id)) {
+    if (!rec.source_plan.empty()) return false;  // a source job has plans of its own
     auto plan = move_plan(plan_from_json(json::parse(rec.plan_json)), *move);
     if (!plan) return false;
     plan->target.name = spec.shape.name;
@@ -190,6 +223,9 @@ bool Engine::answer_from_cache(const JobSpec& spec, const JobKeys& keys, const s
                    source->id);
       return false;
     }
+    ++counters_.cache_moved_plans;
+    // Stored as a reference (the plan it was moved from and the move), not a copy: the
+    // store derives the same JSON on read.
     PlanRecord out;
     out.id = new_id("p_");
     out.job_id = job_id;
@@ -197,6 +233,8 @@ bool Engine::answer_from_cache(const JobSpec& spec, const JobKeys& keys, const s
     out.rank = rec.rank;
     out.plan_json = plan_to_json(*plan).dump();
     out.created_at = now;
+    out.source_plan = rec.id;
+    out.transform_json = move_json(*move, spec.shape.name).dump();
     ids.push_back(out.id);
     plans.push_back(std::move(out));
     moved.push_back(std::move(*plan));
@@ -207,8 +245,29 @@ bool Engine::answer_from_cache(const JobSpec& spec, const JobKeys& keys, const s
   return true;
 }
 
+bool Engine::answer_from_cache_pooled(const JobSpec& spec, const JobKeys& keys,
+                                      const std::string& job_id, std::vector<PlanRecord>& plans,
+                                      std::vector<SolutionRecord>& solutions,
+                                      std::string& source_job) {
+  std::promise<bool> done;
+  auto answered = done.get_future();
+  const bool posted = cache_pool_->try_post([&] {
+    try {
+      done.set_value(answer_from_cache(spec, keys, job_id, plans, solutions, source_job));
+    } catch (...) {
+      done.set_exception(std::current_exception());
+    }
+  });
+  if (!posted) {
+    ++counters_.cache_busy;
+    spdlog::info("job={} cache pool full: queued, a worker will answer it", job_id);
+    return false;
+  }
+  return answered.get();  // waits: the task refers to this frame's variables
+}
+
 SubmitResult Engine::submit(const JobSpec& spec, const std::string& idem_key,
-                            const std::string& body_hash) {
+                            const std::string& body_hash, const std::string& client) {
   SubmitResult result;
   if (!accepting_) {
     result.status = SubmitStatus::draining;
@@ -224,18 +283,24 @@ SubmitResult Engine::submit(const JobSpec& spec, const std::string& idem_key,
   job.idem_key = idem_key;
   job.idem_body = idem_key.empty() ? "" : body_hash;
   job.created_at = unix_now();
+  job.client = client;
+  const storage::SubmitLimits limits = submit_limits();
 
+  // What the store answers already (a replayed key, an identical request, a full queue, a
+  // client at its share) comes before any work: nothing is moved for a request that inserts
+  // nothing. The store decides again when it inserts.
+  std::optional<storage::SubmitOutcome> known = store_.precheck(job, limits);
   std::vector<PlanRecord> plans;
   std::vector<SolutionRecord> solutions;
   std::string source;
-  if (answer_from_cache(spec, keys, job.id, plans, solutions, source)) {
+  if (!known && answer_from_cache_pooled(spec, keys, job.id, plans, solutions, source)) {
     job.state = storage::kSucceeded;
     job.started_at = job.finished_at = unix_now();
     job.stage = "done";
     job.plans_found = plans.size();
     job.source_job = source;
   }
-  const auto out = store_.submit(job, config_.max_queued, plans, solutions);
+  const auto out = known ? *known : store_.submit(job, limits, plans, solutions);
   result.job = out.job;
   switch (out.kind) {
     case storage::SubmitKind::created:
@@ -264,6 +329,9 @@ SubmitResult Engine::submit(const JobSpec& spec, const std::string& idem_key,
       break;
     case storage::SubmitKind::queue_full:
       result.status = SubmitStatus::queue_full;
+      break;
+    case storage::SubmitKind::client_share_full:
+      result.status = SubmitStatus::client_share_full;
       break;
   }
   return result;
@@ -324,10 +392,11 @@ void Engine::run_job(const JobRecord& job, const std::string& owner) {
     } catch (const std::exception& e) {
       spdlog::error("job={} cannot record its end: {}", job.id, e.what());
     }
-    if (ok)
+    if (ok) {
       spdlog::info("job={} {} in {:.3f} s: {} plans, {} solutions examined", job.id, state,
                    unix_now() - started, plans.size(), examined);
-    else
+      wake_workers();  // its twins, waiting in the queue, may be taken now
+    } else
       spdlog::warn("job={} lease lost before it finished; another worker owns it", job.id);
   };
 
@@ -356,10 +425,22 @@ void Engine::run_job(const JobRecord& job, const std::string& owner) {
     }
     if (cached) {
       ++counters_.cache_hits;
+      ++counters_.twins_answered;
       spdlog::info("job={} answered from cache (plans of job={})", job.id, source);
       finish(storage::kSucceeded, "", plans, sols, source);
       return;
     }
+  }
+  // A twin whose original searched completely and found no plan: the same settings find none.
+  try {
+    if (auto original = store_.no_plan_by_input_key(job_keys(spec).input_key)) {
+      ++counters_.twins_answered;
+      spdlog::info("job={} no_plan like its twin job={}", job.id, original->id);
+      finish(storage::kNoPlan, original->error_json, {}, {}, original->id, original->outcome_json);
+      return;
+    }
+  } catch (const std::exception& e) {
+    spdlog::warn("job={} twin lookup failed: {}", job.id, e.what());
   }
 
   if (spec.robot.job_deadline_s > 0) running->deadline = started + spec.robot.job_deadline_s;
@@ -439,7 +520,7 @@ void Engine::run_job(const JobRecord& job, const std::string& owner) {
 }
 
 void Engine::monitor_loop() {
-  double last_reap = 0;
+  double last_reap = 0, last_prune = 0;
   while (threads_alive_ > 0) {
     std::this_thread::sleep_for(std::chrono::duration<double>(config_.heartbeat_s));
     std::vector<std::pair<std::string, std::shared_ptr<Running>>> running;
@@ -474,6 +555,20 @@ void Engine::monitor_loop() {
         }
       } catch (const std::exception& e) {
         spdlog::warn("lease reaper failed: {}", e.what());
+      }
+    }
+    if (now - last_prune >= config_.prune_interval_s) {
+      last_prune = now;
+      storage::RetentionPolicy policy;
+      policy.finished_before = config_.retain_age_s > 0 ? now - config_.retain_age_s : 0;
+      policy.keep_jobs = config_.retain_jobs;
+      try {
+        if (int n = store_.prune(policy); n > 0) {
+          counters_.pruned += n;
+          spdlog::info("retention: {} finished jobs pruned", n);
+        }
+      } catch (const std::exception& e) {
+        spdlog::warn("retention: prune failed: {}", e.what());
       }
     }
   }

@@ -4,7 +4,9 @@
 
 #include "somaplan/api/error.h"
 
+#include <atomic>
 #include <boost/asio.hpp>
+#include <boost/asio/thread_pool.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <chrono>
@@ -42,11 +44,21 @@ api::Request to_request(const http::request<http::string_body>& msg, const std::
   return req;
 }
 
-// One connection: read a request, answer, repeat while kept alive.
+// Requests waiting for, or being answered on, the handler pool.
+struct HandlerPool {
+  explicit HandlerPool(int threads) : pool(static_cast<size_t>(std::max(1, threads))) {}
+  asio::thread_pool pool;
+  std::atomic<size_t> pending{0};
+};
+
+// One connection: read a request, answer, repeat while kept alive. The I/O thread only reads
+// and writes: the answer is made on the handler pool (store reads and writes, the engine),
+// except for what the handler says is answered at once (/healthz).
 class Session : public std::enable_shared_from_this<Session> {
  public:
-  Session(tcp::socket socket, RequestHandler& api, const ListenerConfig& config)
-      : stream_(std::move(socket)), api_(api), config_(config) {
+  Session(tcp::socket socket, RequestHandler& api, const ListenerConfig& config,
+          HandlerPool& handlers)
+      : stream_(std::move(socket)), api_(api), config_(config), handlers_(handlers) {
     beast::error_code ec;
     const auto ep = stream_.socket().remote_endpoint(ec);
     if (!ec) remote_ = ep.address().to_string() + ":" + std::to_string(ep.port());
@@ -92,14 +104,45 @@ class Session : public std::enable_shared_from_this<Session> {
     if (ec) return reply_error(400, "bad_request", "malformed HTTP request: " + ec.message());
 
     const auto& msg = parser_->get();
-    const api::Request req = to_request(msg, remote_);
-    const auto t0 = std::chrono::steady_clock::now();
-    api::Response resp = api_.handle(req);
+    api::Request req = to_request(msg, remote_);
+    Reply how{msg.keep_alive(), msg.version(), msg.method() == http::verb::head,
+              std::string(msg.target()), std::chrono::steady_clock::now()};
+    if (api_.answers_at_once(req)) return answer(api_.handle(req), std::move(how));
+    if (handlers_.pending.fetch_add(1) >= config_.handler_backlog) {
+      --handlers_.pending;
+      api_.count_response(503);
+      api::Response busy = api::error_response(
+          503, "overloaded",
+          "more than " + std::to_string(config_.handler_backlog) + " requests are waiting");
+      busy.headers.emplace_back("Retry-After", "1");
+      return answer(std::move(busy), std::move(how));
+    }
+    asio::post(handlers_.pool,
+               [self = shared_from_this(), req = std::move(req), how = std::move(how)]() mutable {
+                 api::Response resp = self->api_.handle(req);
+                 --self->handlers_.pending;
+                 asio::post(self->stream_.get_executor(),
+                            [self, resp = std::move(resp), how = std::move(how)]() mutable {
+                              self->answer(std::move(resp), std::move(how));
+                            });
+               });
+  }
+
+  // How to answer a request once its response is made.
+  struct Reply {
+    bool keep_alive;
+    unsigned version;
+    bool head;
+    std::string target;
+    std::chrono::steady_clock::time_point received;
+  };
+
+  void answer(api::Response resp, Reply how) {
     const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    spdlog::debug("{} {} {} -> {} ({:.2f} ms)", remote_, req.method, std::string(msg.target()),
-                  resp.status, ms);
-    write(std::move(resp), msg.keep_alive(), msg.version(), msg.method() == http::verb::head);
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - how.received)
+            .count();
+    spdlog::debug("{} {} -> {} ({:.2f} ms)", remote_, how.target, resp.status, ms);
+    write(std::move(resp), how.keep_alive, how.version, how.head);
   }
 
   void reply_error(int status, const std::string& code, const std::string& message) {
@@ -160,6 +203,7 @@ class Session : public std::enable_shared_from_this<Session> {
   beast::tcp_stream stream_;
   RequestHandler& api_;
   const ListenerConfig& config_;
+  HandlerPool& handlers_;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
   std::string remote_;
@@ -176,15 +220,19 @@ struct HttpListener::Impl {
   tcp::acceptor acceptor{ioc};
   std::vector<std::thread> threads;
   std::optional<asio::executor_work_guard<asio::io_context::executor_type>> work;
+  HandlerPool handlers;
 
   Impl(RequestHandler& a, ListenerConfig c)
-      : api(a), config(std::move(c)), ioc(std::max(1, config.io_threads)) {}
+      : api(a),
+        config(std::move(c)),
+        ioc(std::max(1, config.io_threads)),
+        handlers(config.handler_threads) {}
 
   void accept() {
     acceptor.async_accept(asio::make_strand(ioc), [this](beast::error_code ec, tcp::socket s) {
       if (ec == asio::error::operation_aborted || !acceptor.is_open()) return;
       if (!ec) {
-        std::make_shared<Session>(std::move(s), api, config)->run();
+        std::make_shared<Session>(std::move(s), api, config, handlers)->run();
       } else {
         spdlog::warn("accept failed: {}", ec.message());
       }
@@ -233,6 +281,7 @@ void HttpListener::stop() {
   impl_->ioc.stop();
   for (auto& t : impl_->threads) t.join();
   impl_->threads.clear();
+  impl_->handlers.pool.join();  // answers being made finish; their writes are dropped
 }
 
 }  // namespace somaplan::server

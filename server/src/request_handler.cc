@@ -57,6 +57,16 @@ struct Ctx {
   const HandlerConfig& config;
 };
 
+// Who asks, for the fair share of queue slots: the bearer token when the daemon checks one (by
+// a hash, never the token itself), else the peer's address without its port.
+std::string client_of(const Request& req, const HandlerConfig& config) {
+  const std::string auth = req.header("authorization");
+  if (!config.token.empty() && auth.size() > 7)
+    return "token:" + api::sha256_hex(auth.substr(7)).substr(0, 16);
+  const size_t colon = req.remote.rfind(':');
+  return "addr:" + (colon == std::string::npos ? req.remote : req.remote.substr(0, colon));
+}
+
 Response post_job(Ctx& c, const Request& req, const Params&) {
   if (c.api.draining() || !c.engine.accepting())
     throw ApiError(503, "shutting_down", "the daemon is shutting down and takes no new jobs",
@@ -75,7 +85,7 @@ Response post_job(Ctx& c, const Request& req, const Params&) {
 
   const api::JobSpec spec = parse_job_request(req.body);
   const std::string body_hash = api::sha256_hex(api::spec_to_json(spec).dump());
-  const SubmitResult r = c.engine.submit(spec, idem, body_hash);
+  const SubmitResult r = c.engine.submit(spec, idem, body_hash, client_of(req, c.config));
 
   int status = 200;
   const char* disposition = "";
@@ -101,11 +111,19 @@ Response post_job(Ctx& c, const Request& req, const Params&) {
                      "the job queue is full (" + std::to_string(c.engine.config().max_queued) +
                          " queued); retry later",
                      json::object(), {{"Retry-After", "2"}});
+    case SubmitStatus::client_share_full:
+      throw ApiError(
+          429, "client_share_full",
+          "this client already has " + std::to_string(c.engine.client_queue_share()) +
+              " jobs queued, its share of the " + std::to_string(c.engine.config().max_queued) +
+              " queue slots; retry when one has started",
+          {{"client", client_of(req, c.config)}, {"share", c.engine.client_queue_share()}},
+          {{"Retry-After", "2"}});
     case SubmitStatus::draining:
       throw ApiError(503, "shutting_down", "the daemon is shutting down and takes no new jobs",
                      json::object(), {{"Retry-After", "5"}});
   }
-  const auto plans = c.engine.store().plans_of_job(r.job.id);
+  const auto plans = c.engine.store().plans_of_job(r.job.id, /*derive=*/false);  // ids only
   json body = job_view(r.job, &plans, unix_now());
   body["disposition"] = disposition;
   Response resp = json_response(status, body);
@@ -143,7 +161,7 @@ JobRecord find_job(Ctx& c, const std::string& id) {
 
 Response get_job(Ctx& c, const Request&, const Params& p) {
   const JobRecord j = find_job(c, p.at("id"));
-  const auto plans = c.engine.store().plans_of_job(j.id);
+  const auto plans = c.engine.store().plans_of_job(j.id, /*derive=*/false);  // ids only
   return json_response(200, job_view(j, &plans, unix_now()));
 }
 
@@ -267,6 +285,9 @@ Response get_stats(Ctx& c, const Request&, const Params&) {
                               {{"hits", k.cache_hits.load()},
                                {"dedup_hits", k.dedup_hits.load()},
                                {"rejected_moved_plans", k.cache_rejects.load()},
+                               {"moved_plans", k.cache_moved_plans.load()},
+                               {"pool_busy", k.cache_busy.load()},
+                               {"twins_answered", k.twins_answered.load()},
                                {"answered_jobs_total", store.count_cache_answered()}}},
                              {"planner",
                               {{"runs", k.planner_runs.load()},
@@ -274,6 +295,7 @@ Response get_stats(Ctx& c, const Request&, const Params&) {
                                {"plans_found", k.plans_found.load()},
                                {"failures", k.failures.load()},
                                {"requeued", k.requeued.load()}}},
+                             {"retention", {{"pruned", k.pruned.load()}}},
                              {"http", {{"responses", http}}},
                              {"uptime_s", c.api.uptime_s()},
                              {"draining", c.api.draining()}});
@@ -406,6 +428,10 @@ std::map<int, uint64_t> RequestHandler::response_counts() const {
 
 double RequestHandler::uptime_s() const {
   return unix_now() - started_at_;
+}
+
+bool RequestHandler::answers_at_once(const Request& req) const {
+  return (req.method == "GET" || req.method == "HEAD") && req.path == "/healthz";
 }
 
 Response RequestHandler::handle(const Request& req) {

@@ -3,7 +3,18 @@
 //
 // Contract:
 // - submit() returns only after the job is committed to the store (or found there).
-// - Planning runs only on the engine's worker threads, never on the caller's.
+// - Planning runs only on the engine's worker threads, never on the caller's. Answering from
+//   the cache (moving every cached plan and checking it) runs on the engine's bounded cache
+//   pool (the caller waits); when that pool is full the job is queued and a worker answers it.
+// - submit() asks the store first: a replayed key, an identical request, a full queue or a
+//   client at its share is answered before any plan is moved. Every insert counts against the
+//   limits, a cached answer as much as a queued job (storage::SubmitLimits).
+// - A cached answer's plans refer to the stored plans they are moved from (source_plan plus the
+//   move), checked when made; reads derive them (the engine installs the store's resolver).
+// - A twin (same input_key) of a running job waits in the queue for it and is then answered
+//   from it (moved plans if it succeeded, its outcome if it ended no_plan).
+// - Retention: every prune_interval_s the monitor prunes finished jobs (storage::Store::prune)
+//   older than retain_age_s or beyond the newest retain_jobs.
 // - One monitor thread, every heartbeat_s: extends the leases of running jobs and records their
 //   progress, applies cancels requested through the store, enforces each job's deadline, and
 //   requeues jobs whose lease expired (another daemon's crash leaves them running).
@@ -23,6 +34,7 @@
 
 #include "somaplan/api/job_spec.h"
 #include "somaplan/assemble/assembly.h"
+#include "somaplan/server/compute_pool.h"
 #include "somaplan/storage/store.h"
 
 namespace somaplan::server {
@@ -36,14 +48,24 @@ struct EngineConfig {
   double lease_s = 30;    // a running job's lease; renewed every heartbeat
   double heartbeat_s = 0.25;
   std::string worker_name = "worker";  // lease owner prefix (host:pid in the daemon)
+  double client_share = 0.5;  // of max_queued, the most one client may hold queued (at least 1)
+  int cache_threads = 1;      // the cache pool: moving and checking cached plans
+  int cache_backlog = 64;     // cache answers waiting beyond this: the job is queued instead
+  double retain_age_s = 30 * 86400.0;  // finished jobs older than this are pruned; 0 = no limit
+  int retain_jobs = 100000;  // finished jobs beyond the newest this many are pruned; 0 = none
+  double prune_interval_s = 60;
 };
 
 // Counters since start-up (the store holds the durable ones).
 struct EngineCounters {
-  std::atomic<uint64_t> submitted{0};      // new jobs inserted
-  std::atomic<uint64_t> dedup_hits{0};     // identical request: the existing job returned
-  std::atomic<uint64_t> cache_hits{0};     // answered by moving a cached plan
-  std::atomic<uint64_t> cache_rejects{0};  // a moved plan failed check_plan (then planned)
+  std::atomic<uint64_t> submitted{0};          // new jobs inserted
+  std::atomic<uint64_t> dedup_hits{0};         // identical request: the existing job returned
+  std::atomic<uint64_t> cache_hits{0};         // answered by moving a cached plan
+  std::atomic<uint64_t> cache_rejects{0};      // a moved plan failed check_plan (then planned)
+  std::atomic<uint64_t> cache_moved_plans{0};  // plans moved and checked for cache answers
+  std::atomic<uint64_t> cache_busy{0};         // cache pool full: the job was queued instead
+  std::atomic<uint64_t> twins_answered{0};     // queued twins answered from their original
+  std::atomic<uint64_t> pruned{0};             // finished jobs deleted by retention
   std::atomic<uint64_t> planner_runs{0};
   std::atomic<uint64_t> solutions_examined{0};
   std::atomic<uint64_t> plans_found{0};
@@ -58,6 +80,7 @@ enum class SubmitStatus {
   idempotent_replay,    // same Idempotency-Key and body: the job it made
   idempotent_conflict,  // same Idempotency-Key, different body
   queue_full,
+  client_share_full,  // this client already holds its share of the queue
   draining,
 };
 
@@ -81,9 +104,12 @@ class Engine {
   bool accepting() const { return accepting_.load(); }
   bool workers_running() const { return threads_alive_.load() > 0; }
 
-  // idem_key "" = none; body_hash identifies the request body for the idempotency check.
+  // idem_key "" = none; body_hash identifies the request body for the idempotency check;
+  // client names who asks (the fair share; "" = not counted).
   SubmitResult submit(const JobSpec& spec, const std::string& idem_key,
-                      const std::string& body_hash);
+                      const std::string& body_hash, const std::string& client = "");
+  // The most queued jobs one client may hold: client_share of max_queued, at least 1.
+  int client_queue_share() const;
   storage::CancelOutcome cancel(const std::string& id);
 
   storage::Store& store() { return store_; }
@@ -100,14 +126,21 @@ class Engine {
     std::atomic<bool> timed_out{false};
   };
 
+  storage::SubmitLimits submit_limits() const;
   void worker_loop(int index);
   void monitor_loop();
   void run_job(const storage::JobRecord& job, const std::string& owner);
   // Plans moved from the newest succeeded job with the same input_key, each passing
-  // check_plan; empty when there is no such job or a moved plan fails.
+  // check_plan, each referring to the plan it was moved from; false when there is no such job
+  // or a moved plan fails.
   bool answer_from_cache(const JobSpec& spec, const JobKeys& keys, const std::string& job_id,
                          std::vector<storage::PlanRecord>& plans,
                          std::vector<storage::SolutionRecord>& solutions, std::string& source_job);
+  // answer_from_cache on the cache pool, the caller waiting; false also when the pool is full.
+  bool answer_from_cache_pooled(const JobSpec& spec, const JobKeys& keys, const std::string& job_id,
+                                std::vector<storage::PlanRecord>& plans,
+                                std::vector<storage::SolutionRecord>& solutions,
+                                std::string& source_job);
   std::string new_id(const char* prefix);
   void wake_workers();  // a job may be waiting: workers look at the queue again
 
@@ -123,9 +156,14 @@ class Engine {
   std::condition_variable wake_;
   std::map<std::string, std::shared_ptr<Running>> running_;
   uint64_t id_state_ = 0;
-  bool grace_over_ = false;  // drain's grace period has passed
-  uint64_t wake_count_ = 0;  // bumped whenever a job may have become available
+  bool grace_over_ = false;                  // drain's grace period has passed
+  uint64_t wake_count_ = 0;                  // bumped whenever a job may have become available
+  std::unique_ptr<ComputePool> cache_pool_;  // last: its threads stop before the rest goes
 };
+
+// How a referring plan is derived from the plan it refers to (the store's PlanResolver):
+// transform_json is {"quarter_turns", "offset": [x, y, z], "name"} (plan_transform.h).
+std::string moved_plan_json(const std::string& source_json, const std::string& transform_json);
 
 // Solutions of the plans (each plan's final cells per part), moved into the shape's canonical
 // frame so that the same solution found from any moved copy has one key.

@@ -6,6 +6,11 @@
 // then it is closed (a slow client cannot hold a connection). A header block over header_limit
 // is answered 431, a body over body_limit 413, a malformed message 400, each followed by a
 // close, never by a silent drop.
+//
+// Threads: the I/O threads only read and write. Every answer is made on a pool of
+// handler_threads (store reads and writes, the engine), except what the handler answers at
+// once (RequestHandler::answers_at_once: /healthz), so a slow database or a flood of POSTs
+// never delays a probe. More than handler_backlog requests waiting: 503 overloaded.
 #pragma once
 
 #include <cstdint>
@@ -23,6 +28,8 @@ struct ListenerConfig {
   std::string bind = "127.0.0.1";
   uint16_t port = kDefaultPort;  // 0 = any free port (read it back from start())
   int io_threads = 2;
+  int handler_threads = 4;
+  size_t handler_backlog = 1024;
   size_t body_limit = 256 * 1024;  // the planner reads at most kMaxInputBytes of JSON
   size_t header_limit = 16 * 1024;
   double request_timeout_s = 10;

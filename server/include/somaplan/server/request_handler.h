@@ -38,6 +38,9 @@ class RequestHandler {
   RequestHandler(Engine& engine, HandlerConfig config);
 
   api::Response handle(const api::Request& req);
+  // True for what is answered on the I/O thread itself, without store or engine: GET or HEAD
+  // /healthz (liveness). Everything else goes to the listener's handler pool.
+  bool answers_at_once(const api::Request& req) const;
 
   // Shutting down: new jobs and /readyz answer 503.
   void set_draining(bool v) { draining_ = v; }
