@@ -9,6 +9,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <fstream>
 #include <sstream>
@@ -72,9 +73,10 @@ HttpResult post_from(const std::string& local, uint16_t port, const json& body) 
     return out;
   }
   const std::string text = body.dump();
-  const std::string req = "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
-                          "\r\nContent-Type: application/json\r\nContent-Length: " +
-                          std::to_string(text.size()) + "\r\nConnection: close\r\n\r\n" + text;
+  const std::string req =
+      "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
+      "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(text.size()) +
+      "\r\nConnection: close\r\n\r\n" + text;
   ::send(fd, req.data(), req.size(), MSG_NOSIGNAL);
   std::string got;
   char buf[4096];
@@ -101,11 +103,21 @@ int64_t count_rows(const std::string& db_path, const std::string& sql) {
   return n;
 }
 
+// The error code of an error answer, wherever the error shape keeps it.
+std::string error_code(const HttpResult& r) {
+  const json b = r.body_json();
+  if (!b.is_object()) return "";
+  if (b.contains("code") && b["code"].is_string()) return b["code"];
+  if (b.contains("error") && b["error"].is_object()) return b["error"].value("code", "");
+  return "";
+}
+
 json stats(uint16_t port) {
   return http(port, "GET", "/v1/stats").body_json();
 }
 
-std::string submit_and_wait(uint16_t port, const json& body, const std::string& state = "succeeded") {
+std::string submit_and_wait(uint16_t port, const json& body,
+                            const std::string& state = "succeeded") {
   auto r = post_json(port, "/v1/jobs", body);
   EXPECT_TRUE(r.status == 202 || r.status == 200) << r.body;
   const std::string id = r.body_json().value("id", "");
@@ -191,61 +203,74 @@ TEST(Load, CachedAnswersCountAgainstTheQueueLimit) {
   // The queue is full: a moved copy of the solved cube is an insert like any other.
   auto cached = post_from("127.0.0.4", d.port, moved_cube_job(7));
   EXPECT_EQ(cached.status, 429) << cached.body;
-  EXPECT_EQ(cached.body_json()["code"], "queue_full") << cached.body;
+  EXPECT_EQ(error_code(cached), "queue_full") << cached.body;
   http(d.port, "DELETE", "/v1/jobs/" + bedlam);
 }
 
-TEST(Load, TranslatedCopiesReferToTheStoredPlans) {
+TEST(Load, CachedCopiesReferToTheStoredPlans) {
   TempDir dir;
   Daemon d(dir.file("data"));
   ASSERT_NE(d.port, 0) << read_file(d.log);
   const std::string db = dir.file("data/somaplan.db");
-  const std::string original = submit_and_wait(d.port, {{"figure", "cube"}});
-  const int64_t plan_rows = count_rows(db, "SELECT COUNT(*) FROM plans");
-  const auto original_plans = http(d.port, "GET", "/v1/jobs/" + original).body_json()["plans"];
-  ASSERT_GT(plan_rows, 0);
-  // Moved along the table without a turn, the plan (in offsets from the centre cell) is the same
-  // document: the cached job lists the stored plan instead of a copy.
-  for (int i = 1; i <= 5; ++i) {
-    auto r = post_json(d.port, "/v1/jobs", moved_cube_job(3 * i));
+  submit_and_wait(d.port, {{"figure", "cube"}});
+  const char* kPlanBytes = "SELECT COALESCE(SUM(LENGTH(plan_json)), 0) FROM plans";
+  const int64_t bytes = count_rows(db, kPlanBytes);
+  ASSERT_GT(bytes, 1000);
+  // Moved and turned copies: each answer's plans are read like any other, in the copy's frame,
+  // but the database holds no second copy of a plan.
+  for (int i = 1; i <= 6; ++i) {
+    const json body = moved_cube_job(3 * i, i % 4);
+    auto r = post_json(d.port, "/v1/jobs", body);
     ASSERT_EQ(r.status, 200) << r.body;
     EXPECT_EQ(r.body_json()["disposition"], "cached");
-    EXPECT_EQ(r.body_json()["plans"], original_plans);
-    for (const auto& p : r.body_json()["plans"])
-      EXPECT_EQ(http(d.port, "GET", "/v1/plans/" + p.get<std::string>()).status, 200);
+    ASSERT_FALSE(r.body_json()["plans"].empty());
+    for (const auto& p : r.body_json()["plans"]) {
+      auto plan = http(d.port, "GET", "/v1/plans/" + p.get<std::string>());
+      ASSERT_EQ(plan.status, 200) << plan.body;
+      json want = body["shape"]["cells"], got = plan.body_json()["target"]["cells"];
+      std::sort(want.begin(), want.end());
+      std::sort(got.begin(), got.end());
+      EXPECT_EQ(got, want) << p;
+      EXPECT_EQ(http(d.port, "GET", "/v1/plans/" + p.get<std::string>() + "/val2").status, 200);
+    }
   }
-  EXPECT_EQ(count_rows(db, "SELECT COUNT(*) FROM plans"), plan_rows);
-  // Turned, the plan differs: a moved copy is stored (and checked).
-  auto turned = post_json(d.port, "/v1/jobs", moved_cube_job(20, 1));
-  ASSERT_EQ(turned.status, 200) << turned.body;
-  EXPECT_NE(turned.body_json()["plans"], original_plans);
+  EXPECT_EQ(count_rows(db, kPlanBytes), bytes);
 }
 
 TEST(Load, FinishedJobsArePrunedByCountNeverAReferencedPlan) {
   TempDir dir;
-  Daemon d(dir.file("data"), {"--retain-jobs", "3", "--prune-interval", "0.2"});
+  Daemon d(dir.file("data"), {"--retain-jobs", "2", "--prune-interval", "0.2"});
   ASSERT_NE(d.port, 0) << read_file(d.log);
   const std::string db = dir.file("data/somaplan.db");
+  auto jobs = [&] { return count_rows(db, "SELECT COUNT(*) FROM jobs"); };
   const std::string source = submit_and_wait(d.port, {{"figure", "cube"}});
-  std::vector<std::string> planned;
-  for (int i = 0; i < 4; ++i) planned.push_back(submit_and_wait(d.port, distinct_cube_job(i)));
+  const std::string p0 = submit_and_wait(d.port, distinct_cube_job(0));
   auto copy = post_json(d.port, "/v1/jobs", moved_cube_job(4));
   ASSERT_EQ(copy.status, 200) << copy.body;
   const std::string cached = copy.body_json()["id"];
-  // Newest three: planned[2], planned[3], cached. The source of cached is kept besides.
-  ASSERT_TRUE(wait_until([&] { return count_rows(db, "SELECT COUNT(*) FROM jobs") == 4; }, 10))
-      << count_rows(db, "SELECT COUNT(*) FROM jobs");
-  EXPECT_EQ(http(d.port, "GET", "/v1/jobs/" + planned[0]).status, 404);
-  EXPECT_EQ(http(d.port, "GET", "/v1/jobs/" + planned[1]).status, 404);
-  for (const std::string& id : {planned[2], planned[3], cached, source}) {
+  const std::string p1 = submit_and_wait(d.port, distinct_cube_job(1));
+  // The newest two are cached and p1; source is older but cached's plans refer to its plans.
+  ASSERT_TRUE(wait_until([&] { return jobs() == 3; }, 10)) << jobs();
+  EXPECT_EQ(http(d.port, "GET", "/v1/jobs/" + p0).status, 404);
+  for (const std::string& id : {source, cached, p1}) {
     auto j = http(d.port, "GET", "/v1/jobs/" + id);
     ASSERT_EQ(j.status, 200) << id;
     for (const auto& p : j.body_json()["plans"])
       EXPECT_EQ(http(d.port, "GET", "/v1/plans/" + p.get<std::string>()).status, 200) << p;
   }
-  EXPECT_EQ(count_rows(db,
-                       "SELECT COUNT(*) FROM plans WHERE job_id NOT IN (SELECT id FROM jobs)"),
+  // One more: cached leaves the newest two, and then nothing refers to source.
+  const std::string p2 = submit_and_wait(d.port, distinct_cube_job(2));
+  ASSERT_TRUE(wait_until([&] { return jobs() == 2; }, 10)) << jobs();
+  EXPECT_EQ(http(d.port, "GET", "/v1/jobs/" + source).status, 404);
+  EXPECT_EQ(http(d.port, "GET", "/v1/jobs/" + cached).status, 404);
+  EXPECT_EQ(http(d.port, "GET", "/v1/jobs/" + p2).status, 200);
+  EXPECT_EQ(count_rows(db, "SELECT COUNT(*) FROM plans WHERE job_id NOT IN (SELECT id FROM jobs)"),
             0);
+  EXPECT_EQ(count_rows(db,
+                       "SELECT COUNT(*) FROM solutions WHERE job_id NOT IN "
+                       "(SELECT id FROM jobs)"),
+            0);
+  EXPECT_GE(stats(d.port)["retention"]["pruned"].get<int>(), 3);
 }
 
 TEST(Load, FinishedJobsArePrunedByAgeNeverALiveOne) {
@@ -281,12 +306,14 @@ TEST(Load, OneClientCannotTakeEveryQueueSlot) {
   HttpResult refused;
   for (int i = 0; i < 4; ++i) {
     auto r = post_from("127.0.0.1", d.port, distinct_cube_job(i));
-    if (r.status == 202) ++a_accepted;
-    else refused = r;
+    if (r.status == 202)
+      ++a_accepted;
+    else
+      refused = r;
   }
   EXPECT_EQ(a_accepted, 2);
   EXPECT_EQ(refused.status, 429) << refused.body;
-  EXPECT_EQ(refused.body_json()["code"], "client_share_full") << refused.body;
+  EXPECT_EQ(error_code(refused), "client_share_full") << refused.body;
   // Another client still finds its share.
   for (int i = 10; i < 12; ++i) {
     auto r = post_from("127.0.0.2", d.port, distinct_cube_job(i));
@@ -294,7 +321,7 @@ TEST(Load, OneClientCannotTakeEveryQueueSlot) {
   }
   auto full = post_from("127.0.0.3", d.port, distinct_cube_job(20));
   EXPECT_EQ(full.status, 429) << full.body;
-  EXPECT_EQ(full.body_json()["code"], "queue_full") << full.body;
+  EXPECT_EQ(error_code(full), "queue_full") << full.body;
   http(d.port, "DELETE", "/v1/jobs/" + bedlam);
 }
 
