@@ -1,6 +1,8 @@
 #include "somaplan/server/engine.h"
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -32,6 +34,8 @@ double unix_now() {
 }
 
 namespace {
+
+constexpr int kWorkerNice = 10;  // nice value of the planning threads (the rest run at 0)
 
 // What the planner found out, kept with the job so that a job without a plan says why.
 json outcome_json(const PlanResult& r) {
@@ -351,6 +355,10 @@ storage::CancelOutcome Engine::cancel(const std::string& id) {
 
 void Engine::worker_loop(int index) {
   const std::string owner = config_.worker_name + "/" + std::to_string(index);
+  // Planning yields the CPU to the I/O and handler threads (Linux: a thread's own nice value):
+  // with every worker planning, a probe or a status read is still answered at once.
+  if (setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), kWorkerNice) != 0)
+    spdlog::debug("{}: cannot lower its priority", owner);
   while (!stopping_) {
     // Read the wake-up count before looking at the queue: a job submitted after the look
     // changes it, so the wait below cannot miss it.

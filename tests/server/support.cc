@@ -176,6 +176,9 @@ TestServer::TestServer(const Options& o) {
   server::EngineConfig ec;
   ec.workers = o.workers;
   ec.max_queued = o.max_queued;
+  // Every request of an in-process test comes from one address: let it fill the queue (the
+  // fair share per client is tested against the daemon, tests/server/load_test.cc).
+  ec.client_share = 1;
   ec.heartbeat_s = 0.05;
   ec.worker_name = "test";
   engine = std::make_unique<server::Engine>(*store, ec);
