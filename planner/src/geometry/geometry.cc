@@ -7,7 +7,15 @@
 namespace somaplan {
 
 std::string to_string(Cell c) {
-  return "(" + std::to_string(c.x) + "," + std::to_string(c.y) + "," + std::to_string(c.z) + ")";
+  // Appended piecewise: GCC 12 warns -Wrestrict (a false positive) on "(" + std::string.
+  std::string out = "(";
+  out += std::to_string(c.x);
+  out += ',';
+  out += std::to_string(c.y);
+  out += ',';
+  out += std::to_string(c.z);
+  out += ')';
+  return out;
 }
 
 int Rotation::determinant() const {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <map>
 #include <set>
+#include <utility>
 
 #include "somaplan/core/errors.h"
 
@@ -158,7 +159,9 @@ Layout default_layout(const PartSet& parts) {
     return layout;
   }
   for (size_t i = 0; i < parts.size(); ++i) {
-    layout.push_back({parts[i].name, "b" + std::to_string(i + 1), default_pose(parts[i])});
+    std::string location = "b";  // appended: "b" + std::string trips GCC 12's -Wrestrict
+    location += std::to_string(i + 1);
+    layout.push_back({parts[i].name, std::move(location), default_pose(parts[i])});
   }
   return layout;
 }

@@ -17,14 +17,14 @@ namespace somaplan::api {
 
 class ApiError : public std::runtime_error {
  public:
-  ApiError(int status, std::string code, const std::string& message,
-           nlohmann::json details = nlohmann::json::object(),
-           std::vector<std::pair<std::string, std::string>> headers = {})
+  ApiError(int http_status, std::string error_code, const std::string& message,
+           nlohmann::json error_details = nlohmann::json::object(),
+           std::vector<std::pair<std::string, std::string>> extra_headers = {})
       : std::runtime_error(message),
-        status(status),
-        code(std::move(code)),
-        details(std::move(details)),
-        headers(std::move(headers)) {}
+        status(http_status),
+        code(std::move(error_code)),
+        details(std::move(error_details)),
+        headers(std::move(extra_headers)) {}
 
   int status;
   std::string code;
