@@ -165,8 +165,13 @@ api::JobSpec parse_job_request(std::string_view body) {
   if (spec.shape.name.empty()) spec.shape.name = "shape";
 
   if (j.contains("parts")) {
+    // Any part-set form (docs/input-formats.md), or the name -> cells map on its own
+    // ({"vee": [[0,0,0], ...], ...}): inside a job, "parts" already says what it is.
+    nlohmann::json parts = j["parts"];
+    if (parts.is_object() && !parts.contains("parts") && !parts.contains("puzzle"))
+      parts = nlohmann::json{{"parts", std::move(parts)}};
     try {
-      spec.parts = parse_parts_json(j["parts"].dump());
+      spec.parts = parse_parts_json(parts.dump());
     } catch (const InputError& e) {
       rethrow_under(e, "parts");
     }

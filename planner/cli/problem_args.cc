@@ -57,7 +57,9 @@ std::vector<std::string> parse_problem(const Args& args, Problem* out) {
   if (!parts_file.empty()) {
     const std::string text = read_text_file(parts_file, "--parts-file");
     const size_t first = text.find_first_not_of(" \t\r\n");
-    const bool json = first != std::string::npos && (text[first] == '{' || text[first] == '[');
+    // JSON in any part-set form of docs/input-formats.md, a quoted puzzle name included.
+    const bool json = first != std::string::npos &&
+                      (text[first] == '{' || text[first] == '[' || text[first] == '"');
     out->parts = json ? parse_parts_json(text) : parse_parts_text(text);
   } else {
     const std::string name = parts.empty() ? puzzle : parts;
