@@ -12,6 +12,12 @@ target_link_libraries(somaplan_engine PUBLIC somaplan_api somaplan_planner somap
 add_library(somaplan_server STATIC src/request_handler.cc src/http_listener.cc src/config.cc)
 target_include_directories(somaplan_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(somaplan_server PUBLIC somaplan_engine Boost::headers)
+# Where `cmake --install` puts the page, relative to the daemon's bin/ (config.cc's default).
+include(GNUInstallDirs)
+file(RELATIVE_PATH _installed_dashboard /${CMAKE_INSTALL_BINDIR}
+     /${CMAKE_INSTALL_DATADIR}/somaplan/dashboard)
+target_compile_definitions(somaplan_server PRIVATE
+  SOMAPLAN_INSTALLED_DASHBOARD="${_installed_dashboard}")
 
 add_executable(somaplan-daemon main.cc)
 target_link_libraries(somaplan-daemon PRIVATE somaplan_server)

@@ -15,11 +15,17 @@
 
 #include "somaplan/server/config.h"
 #include "somaplan/storage/store.h"
+#include "somaplan/version.h"
 
 extern char** environ;
 
 int main(int argc, char** argv) {
   using namespace somaplan;
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--version") {
+      std::printf("somaplan-daemon %s\n", kVersionLine);
+      return 0;
+    }
   std::vector<std::string> env;
   for (char** e = environ; *e; ++e) env.emplace_back(*e);
   server::DaemonConfig config;

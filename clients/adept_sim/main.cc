@@ -25,6 +25,7 @@
 #include "somaplan/core/options.h"
 #include "somaplan/plan/plan_json.h"
 #include "somaplan/geometry/robot.h"
+#include "somaplan/version.h"
 
 namespace {
 
@@ -57,6 +58,7 @@ faults (repeatable runs: --seed):
                         shows it)
   --faults-on WHERE     pty, tcp or both (default): the other endpoint stays clean, e.g. for
                         inspecting the program memory while the other one misbehaves
+--help this text; --version the version.
 )";
 
 struct Options {
@@ -99,6 +101,9 @@ Options parse_options(int argc, char** argv) {
     };
     if (a == "--help" || a == "-h") {
       std::fputs(kUsage, stdout);
+      std::exit(0);
+    } else if (a == "--version") {
+      std::printf("%s %s\n", "adept-sim", somaplan::kVersionLine);
       std::exit(0);
     } else if (a == "--pty")
       o.pty = true;

@@ -19,6 +19,7 @@
 #include "link/terminal.h"
 #include "somaplan/core/errors.h"
 #include "somaplan/core/options.h"
+#include "somaplan/version.h"
 
 namespace {
 
@@ -30,7 +31,7 @@ constexpr const char* kUsage = R"(usage: somaplan-client SOURCE [--out FILE] [LI
 source (one):
   --job ID | --plan ID | --shape HASH    fetch from the daemon (--server, --token)
   --file FILE                            a .V2 module on disk
-  --server URL        daemon address, e.g. http://127.0.0.1:8080 (default $SOMAPLAN_SERVER)
+  --server URL        daemon address, e.g. http://127.0.0.1:8420 (default $SOMAPLAN_SERVER)
   --token TOKEN       bearer token (default $SOMAPLAN_TOKEN)
   --wait SECONDS      for --job: wait this long for the job to finish (default 0)
   --text              fetch/save the plain program text instead of the .V2 module
@@ -50,7 +51,7 @@ link to the controller (one):
   --quiet             no progress
 
 exit status: 0 done; 1 the controller link or the program failed; 2 bad usage or input;
-3 the daemon could not provide a verified program.
+3 the daemon could not provide a verified program. --version prints the version.
 )";
 
 struct Options {
@@ -80,6 +81,9 @@ Options parse_options(int argc, char** argv) {
     };
     if (a == "--help" || a == "-h") {
       std::fputs(kUsage, stdout);
+      std::exit(0);
+    } else if (a == "--version") {
+      std::printf("%s %s\n", "somaplan-client", somaplan::kVersionLine);
       std::exit(0);
     } else if (a == "--server")
       o.server = value();

@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "somaplan/core/errors.h"
+#include "somaplan/version.h"
 
 namespace {
 
@@ -27,7 +28,9 @@ constexpr Command kCommands[] = {
 void usage(std::FILE* out) {
   std::fprintf(out, "usage: somaplan COMMAND [options]\n\ncommands:\n");
   for (const Command& c : kCommands) std::fprintf(out, "  %-8s %s\n", c.name, c.summary);
-  std::fprintf(out, "\n'somaplan COMMAND --help' describes a command's options.\n");
+  std::fprintf(out,
+               "\n'somaplan COMMAND --help' describes a command's options;"
+               " 'somaplan --version' the version.\n");
 }
 
 }  // namespace
@@ -40,6 +43,10 @@ int main(int argc, char** argv) {
   const std::string name = argv[1];
   if (name == "--help" || name == "-h" || name == "help") {
     usage(stdout);
+    return 0;
+  }
+  if (name == "--version") {
+    std::printf("somaplan %s\n", somaplan::kVersionLine);
     return 0;
   }
   for (const Command& c : kCommands) {

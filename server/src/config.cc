@@ -9,6 +9,10 @@
 
 #include <nlohmann/json.hpp>
 
+#ifndef SOMAPLAN_INSTALLED_DASHBOARD  // set by server/CMakeLists.txt from GNUInstallDirs
+#define SOMAPLAN_INSTALLED_DASHBOARD "../share/somaplan/dashboard"
+#endif
+
 namespace somaplan::server {
 namespace {
 
@@ -90,7 +94,8 @@ const std::vector<Setting>& settings() {
        [](DaemonConfig& c, const std::string& v) { c.api.auth_reads = to_bool(v); }, true},
       {"cors-origin", "Access-Control-Allow-Origin (default *)",
        [](DaemonConfig& c, const std::string& v) { c.api.cors_origin = v; }},
-      {"dashboard-dir", "static files for / (default <exe dir>/../dashboard)",
+      {"dashboard-dir",
+       "static files for / (default <exe dir>/../dashboard, else the installed page)",
        [](DaemonConfig& c, const std::string& v) { c.api.dashboard_dir = v; }},
       {"port-file", "write the bound port to this file once listening",
        [](DaemonConfig& c, const std::string& v) { c.port_file = v; }},
@@ -160,6 +165,7 @@ std::string config_usage() {
       "environment as SOMAPLAN_<NAME> and from a JSON\nconfig file (--config FILE) as "
       "\"name_with_underscores\"; flags win over the environment,\nwhich wins over the file.\n\n";
   out += "  --config FILE          JSON config file\n";
+  out += "  --version              print the version and exit\n";
   for (const Setting& s : settings()) {
     std::string flag = std::string("--") + s.name + (s.is_switch ? "" : " V");
     flag.resize(std::max<size_t>(flag.size(), 22), ' ');
@@ -176,7 +182,12 @@ DaemonConfig load_config(int argc, const char* const* argv, const std::vector<st
     std::error_code ec;
     auto exe = std::filesystem::canonical("/proc/self/exe", ec);
     if (ec) exe = std::filesystem::absolute(argv[0], ec);
-    c.api.dashboard_dir = (exe.parent_path().parent_path() / "dashboard").string();
+    // The build tree's page (build/bin/../dashboard), else where `cmake --install` put it
+    // (<prefix>/bin/../share/somaplan/dashboard).
+    std::filesystem::path dir = exe.parent_path().parent_path() / "dashboard";
+    if (!std::filesystem::is_directory(dir, ec))
+      dir = (exe.parent_path() / SOMAPLAN_INSTALLED_DASHBOARD).lexically_normal();
+    c.api.dashboard_dir = dir.string();
   }
   std::map<std::string, std::string> environment;
   for (const std::string& kv : env) {

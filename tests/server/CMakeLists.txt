@@ -5,7 +5,7 @@ file(GLOB SERVER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
 add_executable(server_tests ${SERVER_TEST_SOURCES})
 target_link_libraries(server_tests PRIVATE somaplan_server SQLite::SQLite3 GTest::gtest_main)
 target_compile_definitions(server_tests PRIVATE
-  SOMAPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  SOMAPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SOMAPLAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(server_tests somaplan-daemon)
 gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
