@@ -1,8 +1,25 @@
 #!/usr/bin/env bash
-# The test command: installs what is missing, builds once, runs every test in parallel.
+# The test command: installs what is missing, builds once (warnings are errors), runs every test
+# in parallel; then the store, engine, server and end-to-end suites again under ASan+UBSan and
+# under TSan, in trees that build only those suites (CMakePresets.json: asan, tsan).
+# SOMAPLAN_SANITIZERS=0 skips the sanitizer runs (the quick loop: `ctest --test-dir build -LE slow`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash tools/build.sh
+t0=$(date +%s)
+bash tools/build.sh -DCMAKE_COMPILE_WARNING_AS_ERROR=ON
 # Include the long counts (the Bedlam cube's 19186 classes, about a minute on both cores).
 export SOMAPLAN_SLOW_TESTS=1
 ctest --test-dir build -j"$(nproc)" --output-on-failure --timeout 900
+echo "test.sh: build and tests in $(( $(date +%s) - t0 )) s"
+if [ "${SOMAPLAN_SANITIZERS:-1}" != 0 ]; then
+  launcher=()
+  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  for preset in asan tsan; do
+    t1=$(date +%s)
+    cmake --preset "$preset" "${launcher[@]}" >/dev/null
+    cmake --build --preset "$preset" -j"$(nproc)"
+    ctest --preset "$preset" -j"$(nproc)"
+    echo "test.sh: $preset in $(( $(date +%s) - t1 )) s"
+  done
+fi
+echo "test.sh: all in $(( $(date +%s) - t0 )) s"

@@ -27,4 +27,4 @@ add_test(NAME dashboard_browser
                  --out ${CMAKE_BINARY_DIR}/dashboard-test)
 # 77: no Chromium on this machine. The browser and the daemon's worker want both cores.
 set_tests_properties(dashboard_browser PROPERTIES TIMEOUT 240 SKIP_RETURN_CODE 77 PROCESSORS 2
-                     LABELS "dashboard;browser")
+                     LABELS "dashboard;browser;slow")

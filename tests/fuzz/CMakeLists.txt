@@ -3,11 +3,11 @@
 find_program(SOMAPLAN_CLANGXX clang++)
 if(SOMAPLAN_CLANGXX)
   add_test(NAME fuzz_parsers_smoke
-           COMMAND sh ${CMAKE_SOURCE_DIR}/tools/fuzz.sh
-           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+           COMMAND sh ${PROJECT_SOURCE_DIR}/tools/fuzz.sh
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(fuzz_parsers_smoke PROPERTIES
-    ENVIRONMENT "FUZZ_SECONDS=20;FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz;CXX_FUZZ=${SOMAPLAN_CLANGXX}"
-    TIMEOUT 900)
+    ENVIRONMENT "FUZZ_SECONDS=20;FUZZ_BUILD=${PROJECT_BINARY_DIR}/fuzz;CXX_FUZZ=${SOMAPLAN_CLANGXX}"
+    TIMEOUT 900 LABELS "slow;fuzz")
 else()
   message(STATUS "clang++ not found: the fuzz smoke test is not registered")
 endif()

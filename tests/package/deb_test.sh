@@ -2,7 +2,7 @@
 # cpack -G DEB, then the package's contents and control fields read back with dpkg-deb:
 # the binaries and the unit under /usr, the config as a conffile in /etc, Depends from the
 # binaries' libraries, the maintainer scripts. (tools/deb-test.sh installs it into a clean
-# bookworm root.) Usage: deb_test.sh BUILD_DIR WORK_DIR
+# bookworm root.) Label slow (cpack: half a minute). Usage: deb_test.sh BUILD_DIR WORK_DIR
 set -euo pipefail
 build=$1 work=$2
 fail() { echo "FAIL: $*" >&2; exit 1; }
