@@ -1,36 +1,65 @@
 # somaplan daemon image.
-#   docker build -t somaplan .
-#   docker run -p 8420:8420 -v somaplan-data:/data somaplan
-# Build stage: the same Debian bookworm packages as tools/install-deps.sh (it is run as is);
-# nothing else is downloaded except the dashboard's npm packages from the npm registry.
+#   podman build -t somaplan .      (or docker build; tools/image-test.sh builds and probes it)
+#   podman run -p 8420:8420 -v somaplan-data:/data somaplan
+# Stopping: the daemon drains for SOMAPLAN_GRACE seconds on SIGTERM (8 here, inside the 10 s
+# `docker stop` / `podman stop` wait). For a longer grace raise both, e.g.
+#   docker run --stop-timeout 30 -e SOMAPLAN_GRACE=20 ...
+# Build stage: Debian bookworm's packages from tools/install-deps.sh's build profile (no test
+# tools), plus the dashboard's npm packages from the npm registry.
 
-FROM debian:bookworm AS build
+# Pinned bases (a dated bookworm release; slim to run). BASE and RUN_BASE may name a local image
+# of the same release (tools/image-test.sh makes one with debootstrap where no registry is
+# reachable).
+ARG BASE=docker.io/library/debian:bookworm-20241202
+ARG RUN_BASE=docker.io/library/debian:bookworm-20241202-slim
+FROM ${BASE} AS build
 COPY tools/install-deps.sh /tmp/install-deps.sh
-RUN bash /tmp/install-deps.sh && rm -rf /var/lib/apt/lists/*
+RUN bash /tmp/install-deps.sh build && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
-RUN rm -rf build* \
-    && cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release \
-         -DSOMAPLAN_BUILD_TESTS=OFF -DSOMAPLAN_BUILD_BENCH=OFF \
-    && cmake --build build --target somaplan-daemon somaplan \
-    && (cmake --build build --target dashboard || echo "dashboard not built") \
-    && mkdir -p build/dashboard
+# .git is not in the context (.dockerignore): the revision comes in as an argument.
+ARG GIT_REVISION=
+# DASHBOARD=OFF builds an image without the page (the daemon then serves a notice at /).
+ARG DASHBOARD=ON
+# JOBS=N limits the compile's parallelism (default: every core).
+ARG JOBS=
+# Only what the image runs: the daemon and the CLI (the clients run beside a controller), laid
+# out as `cmake --install` does, so the daemon finds the page at ../share/somaplan/dashboard.
+RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
+         -DSOMAPLAN_BUILD_TESTS=OFF -DSOMAPLAN_BUILD_BENCH=OFF -DSOMAPLAN_BUILD_DASHBOARD=${DASHBOARD} \
+         -DSOMAPLAN_GIT_REVISION=${GIT_REVISION} \
+    && cmake --build /build ${JOBS:+--parallel $JOBS} --target somaplan-daemon somaplan \
+    && mkdir -p /opt/somaplan/bin /opt/somaplan/share/somaplan \
+    && cp /build/bin/somaplan-daemon /build/bin/somaplan /opt/somaplan/bin/ \
+    && if [ "${DASHBOARD}" != OFF ]; then \
+         cmake --build /build ${JOBS:+--parallel $JOBS} --target dashboard \
+         && cp -r /build/dashboard /opt/somaplan/share/somaplan/dashboard; \
+       fi
 
 # Run stage: only the run-time libraries (spdlog is a shared library on Debian; fmt with it).
-FROM debian:bookworm-slim
+FROM ${RUN_BASE}
+ARG GIT_REVISION=
+LABEL org.opencontainers.image.title="somaplan" \
+      org.opencontainers.image.description="Planning daemon for robotic assembly of Soma-cube figures" \
+      org.opencontainers.image.version="0.1.0" \
+      org.opencontainers.image.revision="${GIT_REVISION}" \
+      org.opencontainers.image.licenses="NOASSERTION" \
+      org.opencontainers.image.base.name="docker.io/library/debian:bookworm-20241202-slim"
 RUN apt-get update && apt-get install -y --no-install-recommends \
       libsqlite3-0 libspdlog1.10 libfmt9 curl ca-certificates \
     && rm -rf /var/lib/apt/lists/* \
-    && useradd --system --home-dir /data somaplan && mkdir -p /data && chown somaplan /data
-COPY --from=build /src/build/bin/somaplan-daemon /src/build/bin/somaplan /opt/somaplan/bin/
-COPY --from=build /src/build/dashboard/ /opt/somaplan/dashboard/
-USER somaplan
+    && groupadd --system --gid 8420 somaplan \
+    && useradd --system --uid 8420 --gid 8420 --home-dir /data somaplan \
+    && mkdir -p /data && chown 8420:8420 /data
+COPY --from=build /opt/somaplan/ /opt/somaplan/
+USER 8420:8420
 VOLUME /data
 EXPOSE 8420
 # In a container the daemon listens on every interface (the host maps the port); the database
 # lives on the volume.
-ENV SOMAPLAN_BIND=0.0.0.0 SOMAPLAN_PORT=8420 SOMAPLAN_DATA_DIR=/data \
-    SOMAPLAN_DASHBOARD_DIR=/opt/somaplan/dashboard SOMAPLAN_GRACE=20
-HEALTHCHECK --interval=30s --timeout=3s CMD curl -fs http://127.0.0.1:8420/readyz || exit 1
+ENV SOMAPLAN_BIND=0.0.0.0 SOMAPLAN_PORT=8420 SOMAPLAN_DATA_DIR=/data SOMAPLAN_GRACE=8
+# The probe asks the port the daemon was told (SOMAPLAN_PORT), not a fixed one.
+HEALTHCHECK --interval=30s --timeout=3s --start-period=5s \
+  CMD curl -fs "http://127.0.0.1:${SOMAPLAN_PORT}/readyz" || exit 1
 STOPSIGNAL SIGTERM
 ENTRYPOINT ["/opt/somaplan/bin/somaplan-daemon"]

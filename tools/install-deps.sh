@@ -2,16 +2,34 @@
 # Installs what building and testing somaplan needs, from Debian bookworm's packages only.
 # Idempotent and quick when everything is already there (no apt-get update in that case).
 # Needs root (or sudo) the first time.
+#
+# Usage: tools/install-deps.sh [build|test]   (default test: everything tools/test.sh needs)
+#   build  compile and install the CLI, daemon, clients and dashboard (the image's build stage)
+#   test   build, plus what the tests, fuzzing and benchmarks run
 set -euo pipefail
+profile=${1:-test}
 
-PACKAGES=(
+BUILD_PACKAGES=(
   cmake ninja-build g++ pkg-config git ca-certificates
-  libboost1.81-dev nlohmann-json3-dev libeigen3-dev libspdlog-dev libsqlite3-dev sqlite3
+  libboost1.81-dev nlohmann-json3-dev libeigen3-dev libspdlog-dev libsqlite3-dev
+  nodejs npm                        # the dashboard build
+)
+# The test profile, beyond BUILD_PACKAGES.
+PACKAGES=(
+  sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev          # libFuzzer for tools/fuzz.sh
-  nodejs npm chromium               # the dashboard build and its browser tests
+  chromium                          # the dashboard's browser tests
   curl wrk hyperfine                # the README's round trip and bench/ scripts
+  python3                           # tests/docs: the README's and docs' examples, run
+  dpkg-dev                          # tests/package: the .deb's Depends (dpkg-shlibdeps)
+  systemd                           # tests/package: systemd-analyze verify of the unit
 )
+case "$profile" in
+  build) PACKAGES=("${BUILD_PACKAGES[@]}") ;;
+  test) PACKAGES=("${BUILD_PACKAGES[@]}" "${PACKAGES[@]}") ;;
+  *) echo "usage: tools/install-deps.sh [build|test]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${PACKAGES[@]}"; do
