@@ -22,6 +22,7 @@
 #include "somaplan/server/exit_codes.h"
 #include "somaplan/server/lease_owner.h"
 #include "somaplan/storage/store.h"
+#include "somaplan/version.h"
 
 extern char** environ;
 
@@ -195,6 +196,11 @@ int integrity_check(const DaemonConfig& config) {
 
 int main(int argc, char** argv) {
   using namespace somaplan;
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--version") {
+      std::printf("somaplan-daemon %s\n", kVersionLine);
+      return 0;
+    }
   std::vector<std::string> env;
   for (char** e = environ; *e; ++e) env.emplace_back(*e);
   server::DaemonConfig config;
