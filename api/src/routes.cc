@@ -13,6 +13,7 @@ constexpr RouteInfo kRoutes[] = {
     {"GET", "/v1/plans/{id}", RouteId::get_plan, false},
     {"GET", "/v1/plans/{id}/val2", RouteId::get_val2, false},
     {"GET", "/v1/stats", RouteId::get_stats, false},
+    {"GET", "/v1/figures", RouteId::list_figures, false},
     {"GET", "/healthz", RouteId::healthz, true},
     {"GET", "/readyz", RouteId::readyz, true},
     {"GET", "/metrics", RouteId::metrics, true},

@@ -1,5 +1,6 @@
 #include "somaplan/api/static_files.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -60,7 +61,29 @@ Response notice_page(const std::string& dir) {
 
 }  // namespace
 
-Response serve_static(const std::string& dir, const std::string& request_path) {
+bool accepts_encoding(const std::string& header, const std::string& coding) {
+  std::stringstream ss(header);
+  bool star = false;
+  for (std::string item; std::getline(ss, item, ',');) {
+    std::string name = item.substr(0, item.find(';'));
+    std::string params = item.find(';') == std::string::npos ? "" : item.substr(item.find(';') + 1);
+    auto trim = [](std::string& s) {
+      s.erase(0, s.find_first_not_of(" \t"));
+      s.erase(s.find_last_not_of(" \t") + 1);
+    };
+    trim(name);
+    for (char& ch : name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    params.erase(std::remove(params.begin(), params.end(), ' '), params.end());
+    const bool refused =
+        params.rfind("q=0", 0) == 0 && params.find_first_not_of("0.", 2) == std::string::npos;
+    if (name == coding) return !refused;
+    if (name == "*") star = !refused;
+  }
+  return star;
+}
+
+Response serve_static(const std::string& dir, const std::string& request_path,
+                      const std::string& accept_encoding) {
   std::string decoded;
   if (!percent_decode(request_path, decoded, false)) return not_found();
   std::vector<std::string> segments;
@@ -84,14 +107,29 @@ Response serve_static(const std::string& dir, const std::string& request_path) {
     if (!s.empty()) file /= s;
   if (fs::is_directory(file, ec)) file /= "index.html";
   if (!fs::is_regular_file(file, ec)) return not_found();
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return not_found();
   Response r;
-  r.body.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   r.content_type = content_type_for(file.string());
-  // Hashed asset names may be cached; index.html must not be (it names the current assets).
-  r.headers.emplace_back("Cache-Control",
-                         file.filename() == "index.html" ? "no-cache" : "public, max-age=3600");
+  // The precompressed copy the client accepts, best first.
+  fs::path send = file;
+  bool has_copy = false;
+  for (const char* coding : {"br", "gzip"}) {
+    const fs::path copy = file.string() + (std::string(coding) == "br" ? ".br" : ".gz");
+    if (!fs::is_regular_file(copy, ec)) continue;
+    has_copy = true;
+    if (send == file && accepts_encoding(accept_encoding, coding)) {
+      send = copy;
+      r.headers.emplace_back("Content-Encoding", coding);
+    }
+  }
+  std::ifstream in(send, std::ios::binary);
+  if (!in) return not_found();
+  r.body.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (has_copy) r.headers.emplace_back("Vary", "Accept-Encoding");
+  // vite names what it writes under assets/ by content hash: a changed file is a new name.
+  const bool hashed = segments.size() >= 2 && segments[segments.size() - 2] == "assets";
+  r.headers.emplace_back("Cache-Control", file.filename() == "index.html" ? "no-cache"
+                                          : hashed ? "public, max-age=31536000, immutable"
+                                                   : "public, max-age=3600");
   return r;
 }
 

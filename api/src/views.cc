@@ -1,8 +1,14 @@
 #include "somaplan/api/views.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+
+#include "somaplan/geometry/robot.h"
+#include "somaplan/input/io.h"
+#include "somaplan/input/library.h"
+#include "somaplan/plan/plan_json.h"
 
 namespace somaplan::api {
 
@@ -24,6 +30,64 @@ namespace {
 
 json time_or_null(double t) {
   return t > 0 ? json(iso_time(t)) : json(nullptr);
+}
+
+// The robot settings that decide most verdicts (RULES.md 4 and 5), in a few words.
+std::string robot_brief(const json& r) {
+  if (!r.is_object()) return "";
+  std::string s;
+  const int m = r.value("max_manipulations", -1);
+  if (m == 0)
+    s = "no regrasp";
+  else if (m > 0)
+    s = "at most " + std::to_string(m) + (m == 1 ? " regrasp" : " regrasps") + " per part";
+  s += r.value("allow_tilt", true) ? ", tilt" : ", no tilt";
+  s += r.value("allow_last_push", true) ? ", last part may be pushed" : ", no push";
+  return s;
+}
+
+// The library puzzle whose parts these are (the parts as stored with the job), else "".
+std::string puzzle_of(const json& parts) {
+  for (const Puzzle& p : puzzles())
+    if (parts_to_json(p.parts) == parts) return p.name;
+  return "";
+}
+
+// The request of a job in brief (docs/api.md, "request"): with detail, the target's cells and
+// whether the layout is the default one.
+json request_brief(const std::string& request_json, bool detail) {
+  const json req = json::parse(request_json, nullptr, false);
+  if (!req.is_object()) return nullptr;
+  const json& shape = req.value("shape", json::object());
+  const json& cells = shape.value("cells", json::array());
+  json target = {{"name", shape.value("name", "")}, {"cubies", cells.size()}};
+  if (detail) target["cells"] = cells;
+  json names = json::array();
+  for (const auto& p : req.value("parts", json::array())) names.push_back(p.value("name", ""));
+  const std::string puzzle = puzzle_of(req.value("parts", json::array()));
+  json locations = json::array();
+  for (const auto& p : req.value("layout", json::array()))
+    locations.push_back(p.value("location", ""));
+  json layout = {{"locations", locations}};
+  if (detail) {
+    try {
+      Layout d = default_layout(parse_parts_json(req.at("parts").dump()));
+      std::sort(d.begin(), d.end(),
+                [](const Presentation& a, const Presentation& b) { return a.part < b.part; });
+      layout["default"] = layout_to_json(d) == req.value("layout", json::array());
+    } catch (const std::exception&) {
+      layout["default"] = false;  // a part set without a default layout
+    }
+  }
+  return {{"target", target},
+          {"parts",
+           {{"count", names.size()},
+            {"names", names},
+            {"puzzle", puzzle.empty() ? json(nullptr) : json(puzzle)}}},
+          {"robot", req.value("robot", json::object())},
+          {"robot_brief", robot_brief(req.value("robot", json::object()))},
+          {"layout", layout},
+          {"options", req.value("options", json::object())}};
 }
 
 }  // namespace
@@ -62,12 +126,41 @@ json job_view(const storage::JobRecord& j, const std::vector<storage::PlanRecord
       {"source_job", j.source_job.empty() ? json(nullptr) : json(j.source_job)},
       {"links", {{"self", "/v1/jobs/" + j.id}, {"plans", "/v1/shapes/" + j.shape_hash + "/plans"}}},
   };
+  // Issue 15: the job's name and its request in brief; the job a cached answer came from.
+  v["request"] = request_brief(j.request_json, plans != nullptr);
+  v["name"] = v["request"].is_object() ? v["request"]["target"]["name"] : json(nullptr);
+  if (!j.source_job.empty()) v["links"]["source"] = "/v1/jobs/" + j.source_job;
   if (plans) {
     json ids = json::array();
     for (const auto& p : *plans) ids.push_back(p.id);
     v["plans"] = ids;
   }
   return v;
+}
+
+json library_view() {
+  json puzzles_json = json::array(), figures_json = json::array();
+  for (const Puzzle& p : puzzles())
+    puzzles_json.push_back({{"name", p.name},
+                            {"description", p.description},
+                            {"source", p.source},
+                            {"volume", volume(p.parts)},
+                            {"parts", parts_to_json(p.parts)}});
+  for (const Figure& f : figures()) {
+    json counts = json::array();
+    for (const PublishedCount& k : f.counts)
+      counts.push_back({{"value", k.value}, {"kind", to_string(k.kind)}, {"source", k.source}});
+    figures_json.push_back(
+        {{"name", f.name},
+         {"puzzle", f.puzzle},
+         {"volume", f.shape.cells.size()},
+         {"published_count", f.has_published_count ? json(f.published_count) : json(nullptr)},
+         {"count_kind", f.has_published_count ? json(to_string(f.count_kind)) : json(nullptr)},
+         {"counts", counts},
+         {"source", f.source},
+         {"cells", cells_to_json(f.shape.cells)}});
+  }
+  return {{"puzzles", puzzles_json}, {"figures", figures_json}};
 }
 
 json plan_summary(const storage::PlanRecord& p) {

@@ -123,14 +123,24 @@ Response list_jobs(Ctx& c, const Request& req, const Params&) {
                      {{"where", "state"}});
     f.state = it->second;
   }
+  if (auto it = req.query.find("order"); it != req.query.end()) {
+    if (it->second != "oldest" && it->second != "newest")
+      throw ApiError(400, "bad_query", "order must be \"oldest\" or \"newest\"",
+                     {{"where", "order"}});
+    f.newest_first = it->second == "newest";
+  }
   f.limit = page_limit(req);
   f.after_seq = page_cursor(req);
   const auto jobs = c.engine.store().jobs(f);
   json list = json::array();
   for (const auto& j : jobs) list.push_back(job_view(j, nullptr, unix_now()));
+  int64_t total = 0;  // the jobs this filter selects, over every page
+  for (const auto& [state, n] : c.engine.store().count_by_state())
+    if (f.state.empty() || state == f.state) total += n;
   return json_response(
       200,
       {{"jobs", list},
+       {"total", total},
        {"next_cursor", next_cursor(jobs.empty() ? 0 : jobs.back().seq, jobs.size(), f.limit)}});
 }
 
@@ -242,6 +252,10 @@ Response get_val2(Ctx& c, const Request& req, const Params& p) {
   // The controller-side client checks what it streams to the robot against this digest.
   r.headers.emplace_back("X-Content-SHA256", api::sha256_hex(r.body));
   return r;
+}
+
+Response list_figures(Ctx&, const Request&, const Params&) {
+  return json_response(200, library_view());
 }
 
 Response get_stats(Ctx& c, const Request&, const Params&) {
@@ -375,6 +389,8 @@ Handler handler_of(RouteId id) {
       return get_val2;
     case RouteId::get_stats:
       return get_stats;
+    case RouteId::list_figures:
+      return list_figures;
     case RouteId::healthz:
       return get_healthz;
     case RouteId::readyz:
@@ -474,7 +490,7 @@ Response RequestHandler::dispatch(const Request& req) {
                    : std::vector<std::pair<std::string, std::string>>{{"Allow", "GET, HEAD"}});
     // The dashboard's files stay open even with auth_reads: the page asks for the token and
     // sends it on its API calls.
-    return serve_static(config_.dashboard_dir, req.path);
+    return serve_static(config_.dashboard_dir, req.path, req.header("accept-encoding"));
   }
   const bool needs_token =
       !config_.token.empty() && (mutating(req.method) || (config_.auth_reads && !found->probe));

@@ -472,10 +472,14 @@ std::optional<JobRecord> Store::job(const std::string& id) const {
 
 std::vector<JobRecord> Store::jobs(const JobFilter& f) const {
   Impl::Reader r(*impl_);
-  Stmt s(r.db(), sql("SELECT ", kJobColumns,
-                     " FROM jobs WHERE seq > ? AND (? = '' OR state = ?) ORDER BY seq LIMIT ?")
-                     .c_str());
-  s.bind(f.after_seq).bind(f.state).bind(f.state).bind(f.limit);
+  // Oldest first pages up from the cursor; newest first pages down from it (0: from the newest).
+  const char* tail = f.newest_first
+                         ? " FROM jobs WHERE (?1 = 0 OR seq < ?1) AND (?2 = '' OR state = ?2)"
+                           " ORDER BY seq DESC LIMIT ?3"
+                         : " FROM jobs WHERE seq > ?1 AND (?2 = '' OR state = ?2)"
+                           " ORDER BY seq LIMIT ?3";
+  Stmt s(r.db(), sql("SELECT ", kJobColumns, tail).c_str());
+  s.bind(f.after_seq).bind(f.state).bind(f.limit);
   std::vector<JobRecord> out;
   while (s.step()) out.push_back(read_job(s));
   return out;

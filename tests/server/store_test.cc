@@ -168,5 +168,35 @@ TEST(Store, PlansAndSolutionsPageByCursor) {
   EXPECT_TRUE(s->plans_of_shape("other", 0, 10).empty());
 }
 
+// Issue 15: the dashboard reads the newest page only; newest first pages down by the same cursor.
+TEST(Store, JobsPageNewestFirst) {
+  TempDir dir;
+  auto s = Store::open(dir.file("n.db"));
+  for (int i = 1; i <= 5; ++i) s->submit(job("j" + std::to_string(i)), 0);
+  s->cancel("j4", 101);  // a state filter applies in either order
+  storage::JobFilter f;
+  f.newest_first = true;
+  f.limit = 2;
+  auto page1 = s->jobs(f);
+  ASSERT_EQ(page1.size(), 2u);
+  EXPECT_EQ(page1[0].id, "j5");
+  EXPECT_EQ(page1[1].id, "j4");
+  f.after_seq = page1.back().seq;
+  f.limit = 10;
+  auto page2 = s->jobs(f);
+  ASSERT_EQ(page2.size(), 3u);
+  EXPECT_EQ(page2[0].id, "j3");
+  EXPECT_EQ(page2[2].id, "j1");
+  storage::JobFilter queued;
+  queued.newest_first = true;
+  queued.state = "queued";
+  auto q = s->jobs(queued);
+  ASSERT_EQ(q.size(), 4u);
+  EXPECT_EQ(q[0].id, "j5");
+  EXPECT_EQ(q[1].id, "j3");
+  storage::JobFilter oldest;  // the default order is unchanged
+  EXPECT_EQ(s->jobs(oldest).front().id, "j1");
+}
+
 }  // namespace
 }  // namespace somaplan::test

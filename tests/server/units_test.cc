@@ -6,13 +6,14 @@
 #include <fstream>
 
 #include "somaplan/api/job_request.h"
-#include "somaplan/api/static_files.h"
-#include "somaplan/check/check.h"
-#include "somaplan/core/errors.h"
-#include "somaplan/assemble/plan_transform.h"
-#include "somaplan/server/config.h"
 #include "somaplan/api/job_spec.h"
 #include "somaplan/api/sha256.h"
+#include "somaplan/api/static_files.h"
+#include "somaplan/api/views.h"
+#include "somaplan/assemble/plan_transform.h"
+#include "somaplan/check/check.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/server/config.h"
 #include "support.h"
 
 namespace somaplan::test {
@@ -170,6 +171,83 @@ TEST(StaticFiles, ServesInsideTheDirectoryOnly) {
   EXPECT_NE(none.body.find("dashboard is not installed"), std::string::npos);
   EXPECT_EQ(api::content_type_for("a.svg"), "image/svg+xml");
   EXPECT_EQ(api::content_type_for("a.CSS"), "text/css; charset=utf-8");
+}
+
+// Issue 15: the precompressed copies the build writes, sent when the client accepts them, and
+// the cache lifetimes by kind of file.
+std::string header_of(const api::Response& r, const std::string& name) {
+  for (const auto& [k, v] : r.headers)
+    if (k == name) return v;
+  return "";
+}
+
+TEST(StaticFiles, SendsThePrecompressedCopyTheClientAccepts) {
+  TempDir dir;
+  std::filesystem::create_directories(dir.file("www/assets"));
+  std::ofstream(dir.file("www/index.html")) << "<html>dash</html>";
+  std::ofstream(dir.file("www/assets/app-1a2b3c4d.js")) << "plain";
+  std::ofstream(dir.file("www/assets/app-1a2b3c4d.js.gz")) << "gzipped";
+  std::ofstream(dir.file("www/assets/app-1a2b3c4d.js.br")) << "brotli";
+  std::ofstream(dir.file("www/figures.json")) << "{}";
+  const std::string www = dir.file("www");
+  const char* js = "/assets/app-1a2b3c4d.js";
+  auto plain = api::serve_static(www, js);
+  EXPECT_EQ(plain.body, "plain");
+  EXPECT_EQ(header_of(plain, "Content-Encoding"), "");
+  EXPECT_EQ(header_of(plain, "Vary"), "Accept-Encoding");
+  EXPECT_EQ(header_of(plain, "Cache-Control"), "public, max-age=31536000, immutable");
+  auto gz = api::serve_static(www, js, "gzip, deflate");
+  EXPECT_EQ(gz.body, "gzipped");
+  EXPECT_EQ(header_of(gz, "Content-Encoding"), "gzip");
+  EXPECT_EQ(gz.content_type, "text/javascript; charset=utf-8");  // the asset's type, not .gz's
+  auto br = api::serve_static(www, js, "gzip, deflate, br");
+  EXPECT_EQ(br.body, "brotli");
+  EXPECT_EQ(header_of(br, "Content-Encoding"), "br");
+  EXPECT_EQ(api::serve_static(www, js, "br;q=0, gzip").body, "gzipped");
+  EXPECT_EQ(api::serve_static(www, js, "gzip;q=0").body, "plain");
+  EXPECT_EQ(api::serve_static(www, js, "*").body, "brotli");
+  auto index = api::serve_static(www, "/", "gzip");
+  EXPECT_EQ(index.body, "<html>dash</html>");  // no copy: sent as is, no Vary
+  EXPECT_EQ(header_of(index, "Vary"), "");
+  EXPECT_EQ(header_of(index, "Cache-Control"), "no-cache");
+  EXPECT_EQ(header_of(api::serve_static(www, "/figures.json"), "Cache-Control"),
+            "public, max-age=3600");
+  EXPECT_TRUE(api::accepts_encoding("GZIP;q=0.5", "gzip"));
+  EXPECT_FALSE(api::accepts_encoding("gzip;q=0.000", "gzip"));
+  EXPECT_FALSE(api::accepts_encoding("", "gzip"));
+  EXPECT_FALSE(api::accepts_encoding("identity", "br"));
+}
+
+// Issue 15: a job view names the job and gives its request in brief.
+TEST(Views, JobViewCarriesNameAndRequestInBrief) {
+  const auto spec = api::parse_job_request(R"({"figure": "cube", "name": "lab cube",
+                                               "robot": {"max_manipulations": 1}})");
+  storage::JobRecord j;
+  j.id = "j_0123456789abcdef";
+  j.request_json = api::spec_to_json(spec).dump();
+  j.source_job = "j_fedcba9876543210";
+  j.created_at = 100;
+  const auto list = api::job_view(j, nullptr, 200);
+  EXPECT_EQ(list["name"], "lab cube");
+  EXPECT_EQ(list["request"]["target"]["cubies"], 27);
+  EXPECT_FALSE(list["request"]["target"].contains("cells"));  // lists stay small
+  EXPECT_EQ(list["request"]["parts"]["count"], 7);
+  EXPECT_EQ(list["request"]["parts"]["puzzle"], "soma");
+  EXPECT_EQ(list["request"]["robot"]["max_manipulations"], 1);
+  EXPECT_EQ(list["request"]["robot_brief"],
+            "at most 1 regrasp per part, tilt, last part may be pushed");
+  EXPECT_EQ(list["links"]["source"], "/v1/jobs/j_fedcba9876543210");
+  const std::vector<storage::PlanRecord> none;
+  const auto one = api::job_view(j, &none, 200);
+  EXPECT_EQ(one["request"]["target"]["cells"].size(), 27u);
+  EXPECT_EQ(one["request"]["layout"]["default"], true);
+  EXPECT_EQ(one["request"]["layout"]["locations"].size(), 7u);
+  const auto lib = api::library_view();
+  bool cube = false;
+  for (const auto& f : lib["figures"])
+    cube = cube || (f["name"] == "cube" && f["cells"].size() == 27);
+  EXPECT_TRUE(cube);
+  EXPECT_FALSE(lib["puzzles"].empty());
 }
 
 TEST(PlanTransform, EveryTurnOfARealCubePlanPassesTheChecker) {

@@ -20,6 +20,7 @@ enum class RouteId {
   get_plan,
   get_val2,
   get_stats,
+  list_figures,  // issue 15
   healthz,
   readyz,
   metrics,

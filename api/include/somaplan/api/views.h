@@ -15,10 +15,15 @@ namespace somaplan::api {
 // Seconds since the epoch as "2026-12-15T19:57:56.123Z"; "" for t <= 0 (not yet).
 std::string iso_time(double t);
 
-// A job: state, stage, progress, timings (against now for a job not finished), outcome, links;
-// with plans, the ids of its plans in rank order.
+// A job: name, state, stage, progress, timings (against now for a job not finished), outcome,
+// the request in brief, links; with plans (a single job's view), the ids of its plans in rank
+// order, the target's cells and whether the layout is the default one.
 nlohmann::json job_view(const storage::JobRecord& j, const std::vector<storage::PlanRecord>* plans,
                         double now);
+
+// The shipped library (GET /v1/figures): {"puzzles": [...], "figures": [...]}, each figure with
+// its cells; the same document as `somaplan figures --json`.
+nlohmann::json library_view();
 
 // A plan in a list: ids, rank, links, and the plan's own stats.
 nlohmann::json plan_summary(const storage::PlanRecord& p);

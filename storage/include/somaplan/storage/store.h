@@ -49,8 +49,10 @@ struct CancelOutcome {
 
 struct JobFilter {
   std::string state;      // "" = any
-  int64_t after_seq = 0;  // cursor: only jobs with seq > after_seq
+  int64_t after_seq = 0;  // cursor: only jobs with seq > after_seq (seq < after_seq when
+                          // newest_first; 0 = from the start either way)
   int limit = 50;
+  bool newest_first = false;  // issue 15: the dashboard reads the newest page only
 };
 
 struct RecoverCounts {
