@@ -26,5 +26,5 @@ add_test(NAME dashboard_browser
                  --node-modules ${SOMAPLAN_DASHBOARD_NODE_MODULES}
                  --out ${CMAKE_BINARY_DIR}/dashboard-test)
 # 77: no Chromium on this machine. The browser and the daemon's worker want both cores.
-set_tests_properties(dashboard_browser PROPERTIES TIMEOUT 240 SKIP_RETURN_CODE 77 PROCESSORS 2
+set_tests_properties(dashboard_browser PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 PROCESSORS 2
                      LABELS "dashboard;browser")

@@ -116,9 +116,10 @@ export const api = {
   health: () => request('GET', '/healthz', undefined, {as: 'text', timeoutMs: 3000}),
   stats: () => request('GET', '/v1/stats'),
   figures: () => request('GET', '/v1/figures'),
-  listJobs: ({state, limit = 100, cursor} = {}) => {
+  listJobs: ({state, limit = 100, cursor, order} = {}) => {
     const q = new URLSearchParams();
     if (state) q.set('state', state);
+    if (order) q.set('order', order);
     if (limit) q.set('limit', String(limit));
     if (cursor) q.set('cursor', cursor);
     return request('GET', `/v1/jobs?${q}`);
@@ -135,6 +136,8 @@ export const api = {
     }
     return out;
   },
+  // The newest jobs first, one page: what the list shows, without reading every page.
+  newestJobs: ({state, limit = 200} = {}) => api.listJobs({state, limit, order: 'newest'}),
   job: (id) => request('GET', `/v1/jobs/${encodeURIComponent(id)}`),
   submit: (body) => request('POST', '/v1/jobs', body),
   cancel: (id) => request('DELETE', `/v1/jobs/${encodeURIComponent(id)}`),

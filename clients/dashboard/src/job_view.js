@@ -3,10 +3,13 @@
 
 import {api, ApiError} from './api.js';
 import {h, clear, clock, duration, number} from './dom.js';
-import {stateBadge, jobTitle, progressLine} from './jobs_view.js';
+import {stateBadge, jobTitle, progressLine, cachedMark} from './jobs_view.js';
 import {PlanPlayer} from './plan_player.js';
 import {createView} from './view3d.js';
 import {TARGET_COLOR} from './colors.js';
+import {whyNoPlan, FAILURE_WORDS, LIMIT_WORDS} from './why_no_plan.js';
+
+const STAGES = ['solving', 'ordering', 'regrasping', 'padding'];
 
 const TERMINAL = new Set(['succeeded', 'no_plan', 'bored', 'failed', 'cancelled']);
 
@@ -92,8 +95,10 @@ export class JobView {
     const j = this.job;
     const active = j.state === 'queued' || j.state === 'running';
     clear(this.head).append(...[
-        h('h2', 'Job ', h('span.mono', String(j.id)), ' ', stateBadge(j.state)),
-        h('div.dim', [this.targetName || jobTitle(j), j.stage ? `stage: ${j.stage}` : '', progressLine(j)].filter(Boolean).join(' · ')),
+        h('h2', h('span.job-name', {dataset: {testid: 'job-title'}}, jobTitle(j) || this.targetName || 'Job'), ' ',
+          stateBadge(j.state), cachedMark(j)),
+        h('div.dim', h('span.mono', String(j.id)),
+          ' · ', [j.stage ? `stage: ${j.stage}` : '', progressLine(j)].filter(Boolean).join(' · ')),
         active ? h('button.danger', {dataset: {action: 'cancel'}, onclick: async (e) => {
           e.target.disabled = true;
           try { await api.cancel(j.id); } catch (err) { this.app.toast(`Cancel failed: ${err.message}`); }
@@ -115,6 +120,8 @@ export class JobView {
       times[k.replace(/_at$/, '').replace(/_s$/, '')] =
           typeof v === 'number' && /_s$/.test(k) ? duration(v) : (/_at$/.test(k) ? clock(v) : v);
     }
+    const req = this.requestBlock();
+    if (req) blocks.push(req);
     const t = kvTable(times, 'timings');
     if (t) blocks.push(h('div.block', h('h3', 'Timings'), t));
     const p = kvTable(j.progress, 'progress');
@@ -126,6 +133,9 @@ export class JobView {
                    ', moved onto this target.'));
     if (j.attempts > 1) notes.push(h('div', `Attempt ${j.attempts} (requeued after a restart or a lost lease).`));
     if (j.cancel_requested && !TERMINAL.has(j.state)) notes.push(h('div', 'Cancel requested; stopping…'));
+    if (j.cancel_requested && j.state === 'succeeded')
+      notes.push(h('div', {dataset: {testid: 'cancel-too-late'}},
+                   'The cancel came too late: the planner had already found the plan.'));
     if (notes.length) blocks.push(h('div.block', h('h3', 'Notes'), notes));
     if (j.error) {
       const e = typeof j.error === 'string' ? {message: j.error} : j.error;
@@ -137,18 +147,62 @@ export class JobView {
     this.info.append(...blocks);
   }
 
-  // The target before any plan exists, from the job itself (when the daemon returns its cells).
+  // The request in brief: target, parts, robot, layout (docs/api.md, "request" of a job view).
+  requestBlock() {
+    const r = this.job.request;
+    if (!r) return null;
+    const rows = [];
+    if (r.target) rows.push(['target', `${r.target.name || 'shape'}, ${r.target.cubies} cubies`]);
+    if (r.parts) rows.push(['parts', `${r.parts.count}: ${(r.parts.names || []).join(', ')}`]);
+    if (r.robot_brief) rows.push(['robot', r.robot_brief]);
+    if (r.layout) rows.push(['layout', `${(r.layout.locations || []).join(' ')}${r.layout.default ? ' (default)' : ''}`]);
+    if (r.options) rows.push(['plans wanted', String(r.options.best_k)]);
+    return h('div.block.request', {dataset: {testid: 'request'}}, h('h3', 'Request'),
+             h('table.kv.wrap', h('tbody', rows.map(([k, v]) => h('tr', h('th', k), h('td', v))))));
+  }
+
+  // The target before any plan exists, from the job itself (the single-job view has its cells),
+  // and, while it runs, how far the planner has come.
   showTarget() {
-    const cells = (this.job.shape && this.job.shape.cells) || (this.job.target && this.job.target.cells);
+    const cells = (this.job.request && this.job.request.target && this.job.request.target.cells) ||
+                  (this.job.shape && this.job.shape.cells) || (this.job.target && this.job.target.cells);
+    if (!TERMINAL.has(this.job.state)) this.showRunning();
     if (!cells || this.targetView) return;
-    const canvas = h('canvas.stage', {dataset: {testid: 'target-view'}});
-    clear(this.body).append(h('section.card', h('h3', 'Target'), canvas));
+    const canvas = h('canvas.stage.target', {dataset: {testid: 'target-view'}, role: 'img',
+                                             'aria-label': `3D view of the target, ${cells.length} cubies`});
+    this.targetCard = h('section.card', h('h3', 'Target'), canvas);
+    this.body.append(this.targetCard);
     this.targetView = createView(canvas);
     this.targetView.setScene({bodies: [{cells, color: TARGET_COLOR}]});
   }
 
+  // A queued or running job: the planner's stages with the current one marked, its counters,
+  // and the plans found so far.
+  showRunning() {
+    const j = this.job;
+    if (!this.runCard) {
+      this.runCard = h('section.card.running', {dataset: {testid: 'running'}});
+      this.body.prepend(this.runCard);
+    }
+    const at = j.state === 'queued' ? -1 : STAGES.indexOf(j.stage);
+    const want = (j.request && j.request.options && j.request.options.best_k) || 1;
+    const found = (j.progress && j.progress.plans_found) || 0;
+    clear(this.runCard).append(
+        h('h3', j.state === 'queued' ? 'Waiting for a worker' : 'Planning'),
+        h('ol.stages', {'aria-label': 'Planner stages'}, STAGES.map((s, i) =>
+            h(`li${i < at ? '.done' : i === at ? '.now' : ''}`, i === at ? {'aria-current': 'step'} : {}, s))),
+        h('div.progress', {role: 'progressbar', 'aria-label': 'Plans found', 'aria-valuemin': 0,
+                           'aria-valuemax': want, 'aria-valuenow': Math.min(found, want)},
+          h('div.bar', {style: {width: `${Math.min(100, 100 * found / want)}%`}})),
+        h('div.dim', `${found} of ${want} plan${want > 1 ? 's' : ''} found · ${progressLine(j)}. ` +
+                     'The number of solutions still to examine is not known until the search ends.'),
+        Array.isArray(j.plans) && j.plans.length ?
+            h('div', 'Plans so far: ', j.plans.map((p) => h('span.mono', `${p.id || p} `))) : null);
+  }
+
   async loadResult() {
     const j = this.job;
+    if (this.runCard) { this.runCard.remove(); this.runCard = null; }
     if (j.state === 'succeeded') {
       let ids = Array.isArray(j.plans) ? j.plans.map((p) => p.id || p) : [];
       if (!ids.length && j.shape_hash) ids = plansOf(await api.shapePlans(j.shape_hash)).map((p) => p.id);
@@ -172,12 +226,13 @@ export class JobView {
   showPlan(id, plan) {
     if (this.targetView) { this.targetView.dispose(); this.targetView = null; }
     if (this.player) this.player.destroy();
-    this.player = new PlanPlayer(plan);
+    this.program = null;
+    this.player = new PlanPlayer(plan, {onStep: (pos) => this.markProgram(pos)});
     if (plan.target && plan.target.name) {
       this.targetName = plan.target.name;  // the job view has no name; the plan carries it
       this.renderHead();
     }
-    const pre = h('pre.val2', {dataset: {testid: 'val2'}}, 'loading…');
+    const pre = h('pre.val2', {dataset: {testid: 'val2'}, tabindex: 0, 'aria-label': 'VAL II program'}, 'loading…');
     const stats = plan.stats ? h('div.dim', `${plan.steps.length} parts · ${plan.stats.manipulations} regrasps · ` +
                                              `${plan.stats.pushes} push · solution #${plan.stats.solution_index}`) : null;
     const ids = this.planIds || [id];
@@ -189,13 +244,74 @@ export class JobView {
           this.player.el),
         h('section.card', h('div.card-head', h('h3', 'VAL II program'),
           h('div.buttons',
+            h('button', {type: 'button', dataset: {action: 'copy-step'},
+                         onclick: () => this.copy(this.stepText())}, 'Copy this step'),
+            h('button', {type: 'button', dataset: {action: 'copy-val2'},
+                         onclick: () => this.copy(this.program ? this.program.text : '')}, 'Copy'),
             h('button', {type: 'button', dataset: {action: 'download-val2'},
                          onclick: () => this.download(id, '')}, 'Download .v2'),
             h('button', {type: 'button', dataset: {action: 'download-module'},
                          onclick: () => this.download(id, 'module')}, 'Download module'))),
           pre));
-    api.val2(id).then((text) => { pre.textContent = text; },
+    api.val2(id).then((text) => this.showProgram(pre, text),
                       (e) => { pre.textContent = `No program: ${e.message}`; });
+  }
+
+  // The program with line numbers (CSS counters: the text itself is unchanged), split into the
+  // steps by its "; ----- The placing of <part> -----" headers (val2.md), one header per step.
+  showProgram(pre, text) {
+    const lines = text.split('\n');
+    if (lines.length && lines[lines.length - 1] === '') lines.pop();
+    const spans = lines.map((l) => h('span.l', `${l}\n`));
+    const starts = [];
+    lines.forEach((l, i) => { if (/^; -+ The placing of /.test(l)) starts.push(i); });
+    const ranges = starts.map((a, k) => {
+      let b = k + 1 < starts.length ? starts[k + 1] : lines.length;
+      if (k + 1 === starts.length) {
+        const end = lines.findIndex((l, i) => i > a + 1 && (/^; -{5}/.test(l) || /^\.END/.test(l)));
+        if (end > 0) b = end;
+      }
+      return [a, b];
+    });
+    clear(pre).append(...spans);
+    this.program = {text, spans, ranges, pre};
+    this.markProgram(this.player ? this.player.pos : 0);
+  }
+
+  markProgram(pos) {
+    const p = this.program;
+    if (!p) return;
+    const r = pos > 0 ? p.ranges[pos - 1] : null;
+    p.spans.forEach((s, i) => s.classList.toggle('on', !!r && i >= r[0] && i < r[1]));
+    p.pre.dataset.step = String(pos);
+    if (r) {
+      p.pre.dataset.lines = `${r[0] + 1}-${r[1]}`;
+      p.pre.scrollTop = p.spans[r[0]].offsetTop - p.pre.offsetTop - 8;
+    } else {
+      delete p.pre.dataset.lines;
+    }
+  }
+
+  stepText() {
+    const p = this.program;
+    const r = p && this.player && this.player.pos > 0 ? p.ranges[this.player.pos - 1] : null;
+    return r ? p.text.split('\n').slice(r[0], r[1]).join('\n') + '\n' : (p ? p.text : '');
+  }
+
+  async copy(text) {
+    if (!text) return;
+    try {
+      await navigator.clipboard.writeText(text);
+    } catch {
+      // No clipboard API (plain http away from localhost): a hidden text area and copy.
+      const t = h('textarea', {style: {position: 'fixed', opacity: '0'}});
+      t.value = text;
+      document.body.append(t);
+      t.select();
+      document.execCommand('copy');
+      t.remove();
+    }
+    this.app.toast(`Copied ${text.split('\n').length - 1} lines.`);
   }
 
   async download(id, format) {
@@ -214,24 +330,30 @@ export class JobView {
 
   showNoPlan() {
     const j = this.job;
-    this.showTarget();
-    const explain = {
-      no_plan: 'The search was complete: no assemblable plan exists for this target with these parts and robot.',
-      bored: 'The search gave up (boredom or the job deadline) before finding a plan; none is proven impossible.',
-      failed: 'The job failed.',
-      cancelled: 'The job was cancelled.',
-    }[j.state] || '';
-    const card = h('section.card.census', {dataset: {testid: 'census'}}, h('h3', 'Why there is no plan'),
-                   h('p', explain));
-    const c = kvTable(censusOf(j), 'census-table');
-    if (c) card.append(h('h4', 'Census'), c);
-    const f = failuresOf(j);
-    if (f) {
-      if (Array.isArray(f))
-        card.append(h('h4', 'Failure reasons'), h('ul', f.map((r) => h('li', typeof r === 'string' ? r : JSON.stringify(r)))));
-      else if (kvTable(f, 'failures')) card.append(h('h4', 'Failure reasons'), kvTable(f, 'failures'));
+    const why = whyNoPlan(j);
+    const card = h('section.card.census', {dataset: {testid: 'census', reason: why.reason}},
+                   h('h3', 'Why there is no plan'),
+                   h('p.why', {dataset: {testid: 'why'}}, why.sentence));
+    const robot = (j.request && j.request.robot) || {};
+    const limits = why.limits.filter((k) => k in robot);
+    if (limits.length)
+      card.append(h('h4', 'Robot limits that decided it'),
+                  h('table.kv', {dataset: {testid: 'limits'}}, h('tbody', limits.map((k) =>
+                      h('tr', h('th', LIMIT_WORDS[k] || k), h('td', typeof robot[k] === 'boolean' ? (robot[k] ? 'yes' : 'no') : String(robot[k])))))));
+    const failures = Object.entries(failuresOf(j) || {}).filter(([k, n]) => k !== 'none' && typeof n === 'number' && n > 0)
+        .sort((a, b) => b[1] - a[1]);
+    if (failures.length) {
+      const most = failures[0][1];
+      card.append(h('h4', 'Solutions by reason of failure'),
+                  h('ul.chart', {dataset: {testid: 'failure-chart'}}, failures.map(([k, n]) =>
+                      h('li', h('span.chart-label', k.replace(/_/g, ' ')),
+                        h('span.chart-bar', {style: {width: `${Math.max(2, 100 * n / most)}%`}, title: FAILURE_WORDS[k] || k}),
+                        h('span.chart-n', number(n))))));
     }
-    this.body.append(card);
+    const c = kvTable(censusOf(j), 'census-table');
+    if (c) card.append(h('details', h('summary', 'All counters'), c));
+    this.body.prepend(card);
+    this.showTarget();
   }
 
   destroy() {

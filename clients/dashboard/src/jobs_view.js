@@ -18,16 +18,41 @@ export function jobsOf(body) {
   return (body && (body.jobs || body.items)) || [];
 }
 
-// The job's target as a person would name it: the figure or shape name when the daemon gives
-// one, else the start of its shape hash (the same for the same shape anywhere on the table).
+// The job's target as a person would name it: the figure's name or the one the submitter gave
+// (the daemon calls an unnamed shape "shape"), else the start of its shape hash (the same for the
+// same shape anywhere on the table).
 export function jobTitle(job) {
   const name = job.name || job.figure || (job.shape && job.shape.name);
-  if (name) return name;
+  if (name && name !== 'shape') return name;
   return job.shape_hash ? `shape ${String(job.shape_hash).slice(0, 8)}` : '';
+}
+
+// "27 cubies · soma, 7 parts · ≤ 2 regrasps": the request in brief, from the job view.
+export function requestBrief(job) {
+  const r = job.request;
+  if (!r) return '';
+  const out = [];
+  if (r.target && r.target.cubies) out.push(`${r.target.cubies} cubies`);
+  if (r.parts) out.push(`${r.parts.count} parts`);
+  if (r.robot_brief) out.push(r.robot_brief);
+  return out.join(' · ');
+}
+
+// The mark of a job answered from the cache, naming the job that was planned.
+export function cachedMark(job) {
+  if (!job.source_job) return null;
+  return h('span.tag.cached', {title: `Answered from job ${job.source_job}`, dataset: {testid: 'cached'}},
+           'cached');
 }
 
 const MAX_ROWS = 200;
 const FULL_EVERY = 5;
+const SORTS = {
+  newest: {label: 'newest first', cmp: null},
+  name: {label: 'name', cmp: (a, b) => jobTitle(a).localeCompare(jobTitle(b))},
+  state: {label: 'state', cmp: (a, b) => STATES.indexOf(a.state) - STATES.indexOf(b.state)},
+  time: {label: 'longest first', cmp: (a, b) => (elapsed(b) || 0) - (elapsed(a) || 0)},
+};
 
 // A job's progress counters in a few words: "7,680 solutions · 1 plan".
 export function progressLine(job) {
@@ -57,13 +82,30 @@ export class HomeView {
     this.submit = new SubmitForm(app, (job) => this.onSubmitted(job));
     this.tbody = h('tbody');
     this.filters = h('div.filters', {role: 'group', 'aria-label': 'Filter by state'});
-    this.note = h('div.note');
+    this.note = h('div.note', {role: 'status'});
+    this.query = sessionStorage.getItem('somaplan.search') || '';
+    this.sort = sessionStorage.getItem('somaplan.sort') || 'newest';
+    this.search = h('input.search', {type: 'search', placeholder: 'Search name, id, state', value: this.query,
+                                     'aria-label': 'Search jobs', dataset: {testid: 'search'},
+                                     oninput: () => {
+                                       this.query = this.search.value;
+                                       sessionStorage.setItem('somaplan.search', this.query);
+                                       this.renderJobs();
+                                     }});
+    this.sortSel = h('select.sort', {'aria-label': 'Sort jobs', dataset: {testid: 'sort'},
+                                     onchange: () => {
+                                       this.sort = this.sortSel.value;
+                                       sessionStorage.setItem('somaplan.sort', this.sort);
+                                       this.renderJobs();
+                                     }},
+                     Object.entries(SORTS).map(([k, v]) => h('option', {value: k, selected: k === this.sort}, v.label)));
     this.el = h('div.home',
         h('section.card.jobs', {'aria-label': 'Jobs'},
           h('div.card-head', h('h2', 'Jobs'), this.filters),
+          h('div.list-tools', this.search, this.sortSel),
           h('table.jobs-table', {dataset: {testid: 'jobs'}},
             h('thead', h('tr', h('th', 'Job'), h('th', 'Target'), h('th', 'State'), h('th', 'Stage / progress'),
-                          h('th', 'Submitted'), h('th.num', 'Time'), h('th', ''))),
+                          h('th', 'Submitted'), h('th.num', 'Time'), h('th', h('span.sr-only', 'Actions')))),
             this.tbody),
           this.note),
         this.submit.el);
@@ -74,6 +116,8 @@ export class HomeView {
     clear(this.filters);
     for (const s of ['', ...STATES]) {
       this.filters.append(h(`button.chip${this.filter === s ? '.on' : ''}`, {
+        type: 'button',
+        'aria-pressed': this.filter === s ? 'true' : 'false',
         dataset: {filter: s || 'all'},
         onclick: () => {
           this.filter = s;
@@ -91,40 +135,53 @@ export class HomeView {
   }
 
   // Every poll asks only for the active jobs (queued and running: few, and the only ones that
-  // change). The whole list (paged, oldest first from the daemon, shown newest first) is read
-  // again when the active set changes (a job finished or arrived), after a submit or cancel
+  // change). The list (one page of the newest MAX_ROWS jobs, newest first from the daemon) is
+  // read again when the active set changes (a job finished or arrived), after a submit or cancel
   // here, on a filter change, and every FULL_EVERY polls (a job answered from the cache is born
   // finished and shows up then).
   async refresh() {
     const filter = this.filter;
     this.polls = (this.polls || 0) + 1;
-    const [queued, running] = await Promise.all([api.allJobs({state: 'queued'}), api.allJobs({state: 'running'})]);
-    const active = new Map([...queued, ...running].map((j) => [j.id, j]));
+    const [queued, running] = await Promise.all([api.newestJobs({state: 'queued'}), api.newestJobs({state: 'running'})]);
+    const active = new Map([...jobsOf(queued), ...jobsOf(running)].map((j) => [j.id, j]));
     const changed = !this.activeIds || active.size !== this.activeIds.size ||
                     [...active.keys()].some((id) => !this.activeIds.has(id));
     this.activeIds = new Set(active.keys());
     const full = changed || this.dirty || !this.all || this.allFilter !== filter || this.polls % FULL_EVERY === 0;
     if (full) {
       this.dirty = false;
-      const jobs = await api.allJobs({state: filter || undefined});
+      const page = await api.newestJobs({state: filter || undefined, limit: MAX_ROWS});
       if (filter !== this.filter) return;  // the filter changed while asking
-      this.all = jobs.reverse();
+      this.all = jobsOf(page);
+      this.total = typeof page.total === 'number' ? page.total : this.all.length;
       this.allFilter = filter;
     } else {
       this.all = this.all.map((j) => active.get(j.id) || j).filter((j) => !filter || j.state === filter);
     }
-    this.total = this.all.length;
-    this.jobs = this.all.slice(0, MAX_ROWS);
+    this.jobs = this.all;
     this.renderJobs();
+  }
+
+  // The jobs on screen: the page read, searched and sorted here.
+  shown() {
+    const q = this.query.trim().toLowerCase();
+    let jobs = (this.jobs || []).filter((j) => !q ||
+        [j.id, jobTitle(j), j.state, j.source_job || ''].some((s) => String(s).toLowerCase().includes(q)));
+    const cmp = (SORTS[this.sort] || SORTS.newest).cmp;
+    if (cmp) jobs = [...jobs].sort(cmp);
+    return jobs;
   }
 
   renderJobs() {
     clear(this.tbody);
-    const jobs = this.jobs || [];
+    const jobs = this.shown();
     for (const job of jobs) {
       const open = () => { location.hash = `#/jobs/${encodeURIComponent(job.id)}`; };
+      // One Tab stop per row (its link); cancel is reached by mouse here, by keyboard on the
+      // job's own page.
       const cancel = ACTIVE.has(job.state) ? h('button.small.danger', {
         title: 'Cancel this job',
+        tabindex: -1,
         dataset: {action: 'cancel'},
         onclick: async (e) => {
           e.stopPropagation();
@@ -138,20 +195,24 @@ export class HomeView {
           this.app.refreshNow();
         },
       }, 'Cancel') : null;
-      this.tbody.append(h('tr.job-row', {dataset: {id: job.id, state: job.state}, onclick: open, tabindex: 0,
-                                         onkeydown: (e) => { if (e.key === 'Enter') open(); }},
-          h('td.mono', h('a', {href: `#/jobs/${encodeURIComponent(job.id)}`}, String(job.id))),
-          h('td.nowrap', jobTitle(job)),
-          h('td', stateBadge(job.state)),
-          h('td.dim', [job.stage, progressLine(job)].filter(Boolean).join(' — '),
+      this.tbody.append(h('tr.job-row', {dataset: {id: job.id, state: job.state}, onclick: open},
+          h('td.mono', {dataset: {label: 'Job'}}, h('a', {href: `#/jobs/${encodeURIComponent(job.id)}`}, String(job.id))),
+          h('td.target', {dataset: {label: 'Target'}}, h('span.job-name', {dataset: {testid: 'job-name'}}, jobTitle(job)),
+            cachedMark(job), h('div.dim.small-text', requestBrief(job))),
+          h('td', {dataset: {label: 'State'}}, stateBadge(job.state)),
+          h('td.dim', {dataset: {label: 'Progress'}},
+            job.source_job ? `answered from job ${job.source_job}` : [job.stage, progressLine(job)].filter(Boolean).join(' — '),
             job.cancel_requested && ACTIVE.has(job.state) ? h('span.tagline.inline', ' · cancel requested') : null),
-          h('td.dim.nowrap', clock((job.timings || {}).created_at || job.created_at)),
-          h('td.num.nowrap', duration(elapsed(job))),
+          h('td.dim.nowrap', {dataset: {label: 'Submitted'}}, clock((job.timings || {}).created_at || job.created_at)),
+          h('td.num.nowrap', {dataset: {label: 'Time'}}, duration(elapsed(job))),
           h('td.actions', cancel)));
     }
+    const n = (this.jobs || []).length;
     this.note.textContent = jobs.length ?
-        (this.total > jobs.length ? `The newest ${jobs.length} of ${this.total} jobs.` : '') :
-        (this.filter ? `No ${this.filter.replace('_', ' ')} jobs.` : 'No jobs yet: submit one.');
+        [this.total > n ? `The newest ${n} of ${this.total} jobs.` : '',
+         jobs.length < n ? `${jobs.length} match the search.` : ''].filter(Boolean).join(' ') :
+        (this.query.trim() && n ? 'No job matches the search.' :
+         this.filter ? `No ${this.filter.replace('_', ' ')} jobs.` : 'No jobs yet: submit one.');
   }
 
   destroy() {

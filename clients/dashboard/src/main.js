@@ -31,7 +31,7 @@ class App {
     this.main = h('main');
     root.append(
         h('header',
-          h('a.brand', {href: '#/'}, h('span.logo', '▣'), 'somaplan'),
+          h('h1.brand-h', h('a.brand', {href: '#/'}, h('span.logo', {'aria-hidden': 'true'}, '▣'), 'somaplan')),
           this.stats,
           h('details.token-wrap', h('summary', 'Token'), this.tokenBox)),
         this.banner, this.main, this.toastEl);

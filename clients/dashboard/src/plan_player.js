@@ -1,13 +1,21 @@
 // The plan, step by step (docs/plan-format.md): position 0 is the empty site with the target's
-// cubicles outlined; position i shows steps 0..i-2 in place and step i-1 arriving in its colour,
-// held by the gripper at its put grasp (at the displaced pose, with an arrow, when it is pushed).
-// Below, the step's journey: presented pose and acquisition, each regrasp on the table, the put.
-// Controls: buttons, a slider, and the keyboard (left/right arrows, Home/End).
+// cubicles outlined; position i shows steps 0..i-2 in place, faded, and step i-1 arriving in its
+// full colour, held by the gripper at its put grasp: first lifted above its seat, then lowered
+// into it (at the displaced pose, with an arrow, when it is pushed). Beside the view, the step's
+// journey: presented pose and acquisition, each regrasp on the table, the put.
+// Controls: buttons, a slider, play/pause with a speed, reset view, and the keyboard (left/right
+// arrows, Home/End). The canvas carries data-pos and, once the arrival has landed, data-settled.
 
 import {h, clear} from './dom.js';
 import {createView} from './view3d.js';
 import {Iso2DView} from './iso2d.js';
-import {partColor, TARGET_COLOR} from './colors.js';
+import {partColors, fade, TARGET_COLOR} from './colors.js';
+
+const FADE = 0.62;        // how far the placed parts are mixed with white
+const LIFT = 1.6;         // cubits of clearance above the assemblage while arriving
+const ARRIVE_MS = 900;    // hold above, then lower, at speed 1
+const DWELL_MS = 1100;    // the pause between two steps when playing, at speed 1
+export const SPEEDS = [0.5, 1, 2, 4];
 
 const fmtCell = (c) => `(${c.join(',')})`;
 const fmtGrasp = (g) => (g ? `cubie ${fmtCell(g.cubie)}, fingers along ${g.axis}` : '');
@@ -19,25 +27,29 @@ const centreOf = (cells) => {
   return s.map((v) => v / cells.length);
 };
 
-// The scene of position pos (0..steps.length).
-export function sceneAt(plan, pos) {
+// The scene of position pos (0..steps.length). color(name) gives a part's colour. lift: how high
+// above its seat the arriving part starts (the height of the assemblage under it plus LIFT).
+export function sceneAt(plan, pos, color) {
   const steps = plan.steps || [];
   const bodies = [];
   const filled = new Set();
+  let top = 0;
   for (let i = 0; i < pos - 1; i++) {
-    bodies.push({cells: steps[i].final, color: partColor(steps[i].part)});
-    steps[i].final.forEach((c) => filled.add(key(c)));
+    bodies.push({cells: steps[i].final, color: fade(color(steps[i].part), FADE), edge: '#7a8594'});
+    steps[i].final.forEach((c) => { filled.add(key(c)); top = Math.max(top, c[2] + 1); });
   }
-  let grasp = null, arrow = null;
+  let grasp = null, arrow = null, lift = 0;
   if (pos >= 1) {
     const s = steps[pos - 1];
-    const color = partColor(s.part);
+    const partColour = color(s.part);
     s.final.forEach((c) => filled.add(key(c)));
+    const seat = s.push ? s.push.displaced : s.final;
+    lift = Math.max(0, top - Math.min(...seat.map((c) => c[2]))) + LIFT;
     if (s.push) {
       const a = s.push.axis === 'y' ? [0, 1, 0] : [1, 0, 0];
       const d = s.push.direction;
-      bodies.push({cells: s.push.displaced, color});
-      bodies.push({cells: s.final, color, ghost: true});
+      bodies.push({cells: s.push.displaced, color: partColour, arriving: true});
+      bodies.push({cells: s.final, color: partColour, ghost: true});
       const g = s.put_grasp.cubie;
       grasp = {cubie: [g[0] + d * a[0], g[1] + d * a[1], g[2] + d * a[2]], axis: s.put_grasp.axis};
       const from = centreOf(s.push.displaced), to = centreOf(s.final);
@@ -46,18 +58,18 @@ export function sceneAt(plan, pos) {
       for (let i = 0; i < 3; i++) from[i] += (from[i] - to[i]) * 0.6;
       arrow = {from, to};
     } else {
-      bodies.push({cells: s.final, color});
+      bodies.push({cells: s.final, color: partColour, arriving: true});
       grasp = s.put_grasp;
     }
   }
   const empty = ((plan.target && plan.target.cells) || []).filter((c) => !filled.has(key(c)));
   if (empty.length) bodies.push({cells: empty, color: TARGET_COLOR, ghost: true});
-  return {bodies, grasp, arrow};
+  return {bodies, grasp, arrow, lift};
 }
 
 // The poses one step goes through, as thumbnails: [{title, lines, scene}].
-export function journey(step) {
-  const color = partColor(step.part);
+export function journey(step, color) {
+  color = color(step.part);
   const out = [{
     title: `Presented at ${step.location}`,
     lines: [`${step.acquisition === 'pick' ? 'pick' : 'get'}: ${fmtGrasp(step.acquire_grasp)}`],
@@ -91,30 +103,43 @@ export function journey(step) {
 }
 
 export class PlanPlayer {
-  constructor(plan) {
+  // onStep(pos): called on every move (the job view marks the step's lines of the program).
+  constructor(plan, {onStep} = {}) {
     this.plan = plan;
+    this.onStep = onStep;
     this.steps = plan.steps || [];
+    this.color = partColors(this.steps.map((s) => s.part));
     this.pos = 0;
-    this.canvas = h('canvas.stage', {dataset: {testid: 'plan-view'}, tabindex: -1});
+    this.speed = 1;
+    this.playing = false;
+    this.canvas = h('canvas.stage', {dataset: {testid: 'plan-view'}, tabindex: -1, role: 'img',
+                                     'aria-label': `3D view of the plan for ${(plan.target && plan.target.name) || 'the target'}`});
     this.caption = h('div.step-caption', {dataset: {testid: 'step-caption'}, 'aria-live': 'polite'});
     this.slider = h('input.slider', {type: 'range', min: 0, max: this.steps.length, value: 0, step: 1,
                                      'aria-label': 'Step', dataset: {testid: 'step-slider'},
-                                     oninput: () => this.go(Number(this.slider.value))});
-    const btn = (label, title, action, f) => h('button.step-btn', {type: 'button', title, dataset: {action}, onclick: f}, label);
+                                     oninput: () => { this.pause(); this.go(Number(this.slider.value)); }});
+    const btn = (label, title, action, f) =>
+      h('button.step-btn', {type: 'button', title, 'aria-label': title, dataset: {action}, onclick: f}, label);
+    this.playBtn = btn('▶ Play', 'Play', 'play', () => (this.playing ? this.pause() : this.play()));
+    this.speedSel = h('select.speed', {'aria-label': 'Speed', dataset: {testid: 'speed'},
+                                       onchange: () => { this.speed = Number(this.speedSel.value); }},
+                      SPEEDS.map((v) => h('option', {value: String(v), selected: v === 1}, `${v}×`)));
     this.strip = h('div.journey', {dataset: {testid: 'journey'}});
-    this.list = h('ol.step-list');
+    this.list = h('ol.step-list', {'aria-label': 'Steps'});
     this.thumbs = [];
     this.el = h('div.player',
         h('div.player-main',
-          h('div.stage-wrap', this.canvas, this.caption),
+          h('div.stage-wrap', this.canvas, this.caption,
+            h('button.reset-view.small', {type: 'button', dataset: {action: 'reset-view'},
+                                          onclick: () => this.view.resetView && this.view.resetView()}, 'Reset view')),
           h('div.controls',
-            btn('|◀', 'First (Home)', 'first', () => this.go(0)),
-            btn('◀', 'Back (←)', 'back', () => this.go(this.pos - 1)),
+            btn('|◀', 'First (Home)', 'first', () => { this.pause(); this.go(0); }),
+            btn('◀', 'Back (←)', 'back', () => { this.pause(); this.go(this.pos - 1); }),
             this.slider,
-            btn('▶', 'Forward (→)', 'forward', () => this.go(this.pos + 1)),
-            btn('▶|', 'Last (End)', 'last', () => this.go(this.steps.length))),
-          this.strip),
-        h('div.player-side', h('h3', 'Steps'), this.list));
+            btn('▶', 'Forward (→)', 'forward', () => { this.pause(); this.go(this.pos + 1); }),
+            btn('▶|', 'Last (End)', 'last', () => { this.pause(); this.go(this.steps.length); }),
+            this.playBtn, this.speedSel)),
+        h('div.player-side', h('h3', 'This step'), this.strip, h('h3', 'Steps'), this.list));
     this.view = createView(this.canvas);
     this.renderList();
     this.onKey = (e) => this.key(e);
@@ -124,11 +149,12 @@ export class PlanPlayer {
 
   key(e) {
     const t = e.target;
-    if (t && (t.tagName === 'TEXTAREA' || (t.tagName === 'INPUT' && t.type !== 'range') || t.isContentEditable)) return;
+    if (t && (t.tagName === 'TEXTAREA' || t.tagName === 'SELECT' || (t.tagName === 'INPUT' && t.type !== 'range') || t.isContentEditable)) return;
     if (t === this.slider) return;  // the slider handles its own keys and fires input
     const moves = {ArrowRight: this.pos + 1, ArrowLeft: this.pos - 1, Home: 0, End: this.steps.length};
     if (!(e.key in moves) || e.altKey || e.ctrlKey || e.metaKey) return;
     e.preventDefault();
+    this.pause();
     this.go(moves[e.key]);
   }
 
@@ -139,33 +165,89 @@ export class PlanPlayer {
       if (s.manipulations && s.manipulations.length)
         extras.push(`${s.manipulations.length} regrasp${s.manipulations.length > 1 ? 's' : ''}`);
       if (s.push) extras.push('push');
-      this.list.append(h('li', {dataset: {pos: i + 1}, onclick: () => this.go(i + 1)},
-          h('span.swatch', {style: {background: partColor(s.part)}}),
-          h('span.part-name', s.part), h('span.dim', ` from ${s.location}, ${s.acquisition}`),
-          extras.length ? h('span.tagline', extras.join(', ')) : null));
+      this.list.append(h('li', {dataset: {pos: i + 1}},
+          h('button.step-item', {type: 'button', onclick: () => { this.pause(); this.go(i + 1); }},
+            h('span.swatch', {style: {background: this.color(s.part)}}),
+            h('span.part-name', s.part), h('span.dim', ` from ${s.location}, ${s.acquisition}`),
+            extras.length ? h('span.tagline', extras.join(', ')) : null)));
     });
+  }
+
+  play() {
+    if (this.pos >= this.steps.length) this.go(0);
+    this.playing = true;
+    this.playBtn.textContent = '❚❚ Pause';
+    this.playBtn.title = 'Pause';
+    this.playBtn.setAttribute('aria-label', 'Pause');
+    this.canvas.dataset.playing = '1';
+    const next = () => {
+      if (!this.playing) return;
+      if (this.pos >= this.steps.length) { this.pause(); return; }
+      this.go(this.pos + 1);
+      this.playTimer = setTimeout(next, (ARRIVE_MS + DWELL_MS) / this.speed);
+    };
+    this.playTimer = setTimeout(next, 200);
+  }
+
+  pause() {
+    if (!this.playing) return;
+    this.playing = false;
+    clearTimeout(this.playTimer);
+    this.playBtn.textContent = '▶ Play';
+    this.playBtn.title = 'Play';
+    this.playBtn.setAttribute('aria-label', 'Play');
+    delete this.canvas.dataset.playing;
+  }
+
+  // The arriving part, held above its seat for a moment, then lowered into it.
+  arrive(lift) {
+    cancelAnimationFrame(this.frame);
+    delete this.canvas.dataset.settled;
+    if (!this.view.setLift || !lift || matchMedia('(prefers-reduced-motion: reduce)').matches) {
+      if (this.view.setLift) this.view.setLift(0);
+      this.canvas.dataset.settled = '1';
+      return;
+    }
+    const t0 = performance.now(), total = ARRIVE_MS / this.speed, hold = total * 0.35;
+    const tick = (t) => {
+      const k = Math.min(1, Math.max(0, (t - t0 - hold) / (total - hold)));
+      const ease = k * k * (3 - 2 * k);
+      this.view.setLift(lift * (1 - ease));
+      if (k < 1) this.frame = requestAnimationFrame(tick);
+      else this.canvas.dataset.settled = '1';
+    };
+    this.view.setLift(lift);
+    this.frame = requestAnimationFrame(tick);
   }
 
   go(pos) {
     pos = Math.max(0, Math.min(this.steps.length, pos));
     this.pos = pos;
     this.slider.value = String(pos);
-    this.view.setScene(sceneAt(this.plan, pos));
+    const scene = sceneAt(this.plan, pos, this.color);
+    this.view.setScene(scene);
     this.canvas.dataset.pos = String(pos);
+    this.arrive(scene.lift);
     clear(this.caption);
     if (pos === 0) {
       this.caption.append(h('strong', 'Target'),
           ` — ${(this.plan.target.cells || []).length} cubicles, ${this.steps.length} parts. Press → to step.`);
     } else {
       const s = this.steps[pos - 1];
-      this.caption.append(h('span.swatch', {style: {background: partColor(s.part)}}),
+      this.caption.append(h('span.swatch', {style: {background: this.color(s.part)}}),
           h('strong.part-name', {dataset: {testid: 'step-part'}}, s.part),
           ` — step ${pos} of ${this.steps.length}, from ${s.location}`,
           s.manipulations && s.manipulations.length ? `, ${s.manipulations.length} regrasp${s.manipulations.length > 1 ? 's' : ''}` : '',
           s.push ? ', pushed into place' : '');
     }
-    for (const li of this.list.children) li.classList.toggle('on', Number(li.dataset.pos) === pos);
+    for (const li of this.list.children) {
+      const on = Number(li.dataset.pos) === pos;
+      li.classList.toggle('on', on);
+      if (on) li.firstChild.setAttribute('aria-current', 'step');
+      else li.firstChild.removeAttribute('aria-current');
+    }
     this.renderStrip();
+    if (this.onStep) this.onStep(pos);
   }
 
   renderStrip() {
@@ -175,11 +257,11 @@ export class PlanPlayer {
       this.strip.append(h('div.dim', 'Each step shows here how its part travels: presented, regrasped, put.'));
       return;
     }
-    const poses = journey(this.steps[this.pos - 1]);
+    const poses = journey(this.steps[this.pos - 1], this.color);
     poses.forEach((p, i) => {
-      const c = h('canvas.thumb');
+      const c = h('canvas.thumb', {role: 'img', 'aria-label': p.title});
       this.strip.append(h('figure.pose', c, h('figcaption', h('strong', p.title), ...p.lines.map((l) => h('div', l)))));
-      if (i < poses.length - 1) this.strip.append(h('div.pose-arrow', '→'));
+      if (i < poses.length - 1) this.strip.append(h('div.pose-arrow', {'aria-hidden': 'true'}, '↓'));
       const v = new Iso2DView(c);
       this.thumbs.push(v);
       requestAnimationFrame(() => v.setScene(p.scene));
@@ -187,6 +269,8 @@ export class PlanPlayer {
   }
 
   destroy() {
+    this.pause();
+    cancelAnimationFrame(this.frame);
     document.removeEventListener('keydown', this.onKey);
     this.view.dispose();
   }

@@ -37,7 +37,7 @@ export class SubmitForm {
     this.onSubmitted = onSubmitted;
     this.mode = localStorage.getItem('somaplan.submit.mode') || 'figure';
     this.figures = null;  // null: not loaded; []: the daemon has no /v1/figures
-    this.canvas = h('canvas.preview', {dataset: {testid: 'preview'}});
+    this.canvas = h('canvas.preview', {dataset: {testid: 'preview'}, role: 'img', 'aria-label': '3D preview of the target'});
     this.previewNote = h('div.preview-note');
     this.errorBox = h('div.error-box', {hidden: true, role: 'alert', dataset: {testid: 'submit-error'}});
     this.result = h('div.submit-result');
@@ -52,9 +52,9 @@ export class SubmitForm {
                                       placeholder: '{"options": {...}, "robot": {...}, "parts": [...]}'});
     this.submitButton = h('button.primary', {type: 'submit', dataset: {testid: 'submit'}}, 'Plan it');
 
-    this.tabs = h('div.tabs', {role: 'tablist'});
-    this.figurePane = h('div.pane', h('label', {for: 'figure'}, 'Figure'), this.figureSelect, this.figureInput);
-    this.layersPane = h('div.pane',
+    this.tabs = h('div.tabs', {role: 'tablist', 'aria-label': 'Target from'});
+    this.figurePane = h('div.pane', {id: 'pane-figure', role: 'tabpanel', 'aria-labelledby': 'tab-figure'}, h('label', {for: 'figure'}, 'Figure'), this.figureSelect, this.figureInput);
+    this.layersPane = h('div.pane', {id: 'pane-layers', role: 'tabpanel', 'aria-labelledby': 'tab-layers'},
         h('label', {for: 'layers'}, 'Layers, bottom first, far row first (', h('code', '#'),
           ' or a letter: cubie; ', h('code', '.'), ': empty; a blank line between layers)'),
         this.text);
@@ -82,7 +82,9 @@ export class SubmitForm {
     clear(this.tabs);
     for (const [m, label] of [['figure', 'Figure'], ['layers', 'Layers']]) {
       this.tabs.append(h(`button.tab${this.mode === m ? '.on' : ''}`, {
-        type: 'button', role: 'tab', dataset: {mode: m},
+        type: 'button', role: 'tab', dataset: {mode: m}, id: `tab-${m}`,
+        'aria-selected': this.mode === m ? 'true' : 'false', 'aria-controls': `pane-${m}`,
+        tabindex: this.mode === m ? 0 : -1,
         onclick: () => {
           this.mode = m;
           localStorage.setItem('somaplan.submit.mode', m);

@@ -1,13 +1,24 @@
 // The WebGL view of a scene (scene.js), with three.js. Rendered on demand (on a scene change, a
-// resize or an orbit drag), never in a loop: a dashboard left open all day should cost nothing
-// while idle. createView() falls back to the canvas-2D painter when WebGL is unavailable.
+// resize, an orbit drag or a frame of the arrival animation), never in a loop: a dashboard left
+// open all day should cost nothing while idle. createView() falls back to the canvas-2D painter
+// when WebGL is unavailable.
+//
+// Solid bodies are outlined as whole parts (scene.js partOutline), ghosts cubie by cubie (the
+// target's empty cubicles). The arriving body and the fingers sit in one group that setLift()
+// raises above the seat. The orbit stays above the table; resetView() returns to the fitted view.
 
 import * as THREE from 'three';
 import {OrbitControls} from 'three/addons/controls/OrbitControls.js';
-import {bounds, axisVector} from './scene.js';
+import {bounds, axisVector, partOutline} from './scene.js';
 import {Iso2DView} from './iso2d.js';
 
 const CUBE = 0.97;  // cubies drawn slightly smaller than a cell, so parts read as separate
+
+function centreOf(cells) {
+  const s = [0, 0, 0];
+  for (const c of cells) for (let i = 0; i < 3; i++) s[i] += c[i] + 0.5;
+  return s.map((v) => v / cells.length);
+}
 
 export class WebGLView {
   constructor(canvas) {
@@ -29,6 +40,8 @@ export class WebGLView {
     this.scene3.add(this.content);
     this.controls = new OrbitControls(this.camera, canvas);
     this.controls.addEventListener('change', () => this.render());
+    this.controls.maxPolarAngle = Math.PI * 0.49;  // never under the table
+    this.arriving = new THREE.Group();
     this.fitKey = null;
     this.boxGeo = new THREE.BoxGeometry(CUBE, CUBE, CUBE);
     this.edgeGeo = new THREE.EdgesGeometry(this.boxGeo);
@@ -38,6 +51,9 @@ export class WebGLView {
 
   setScene(scene) {
     this.clear();
+    this.arriving = new THREE.Group();
+    this.arriving.position.z = scene.lift || 0;
+    this.content.add(this.arriving);
     const {lo, hi} = bounds(scene);
     // The table: a plate under the footprint, with a one-cell margin.
     const tw = hi[0] - lo[0] + 1.2, td = hi[1] - lo[1] + 1.2;
@@ -51,18 +67,30 @@ export class WebGLView {
         color, transparent: (b.opacity ?? 1) < 1, opacity: b.opacity ?? 1,
       });
       const lineMat = new THREE.LineBasicMaterial({
-        color: b.ghost ? color : color.clone().multiplyScalar(0.45),
+        color: b.ghost ? color : b.edge ? new THREE.Color(b.edge) : color.clone().multiplyScalar(0.45),
         transparent: !!b.ghost, opacity: b.ghost ? 0.45 : 1,
       });
+      const into = b.arriving ? this.arriving : this.content;
       for (const [x, y, z] of b.cells) {
         if (mat) {
           const m = new THREE.Mesh(this.boxGeo, mat);
           m.position.set(x + 0.5, y + 0.5, z + 0.5);
-          this.content.add(m);
+          into.add(m);
+        } else {
+          const e = new THREE.LineSegments(this.edgeGeo, lineMat);
+          e.position.set(x + 0.5, y + 0.5, z + 0.5);
+          into.add(e);
         }
-        const e = new THREE.LineSegments(this.edgeGeo, lineMat);
-        e.position.set(x + 0.5, y + 0.5, z + 0.5);
-        this.content.add(e);
+      }
+      if (mat) {
+        // The part's own outline, a hair outside its cubies so that it is not hidden by them.
+        const pts = [];
+        const c = centreOf(b.cells);
+        for (const seg of partOutline(b.cells))
+          for (const p of seg) pts.push(...p.map((v, i) => v + (v - c[i]) * 0.004));
+        const g = new THREE.BufferGeometry();
+        g.setAttribute('position', new THREE.Float32BufferAttribute(pts, 3));
+        into.add(new THREE.LineSegments(g, lineMat));
       }
     }
     if (scene.grasp) this.addFingers(scene.grasp);
@@ -71,8 +99,20 @@ export class WebGLView {
     const key = [...lo, ...hi].join(',');
     if (key !== this.fitKey) {
       this.fitKey = key;
+      this.fitBox = [lo, hi];
       this.fit(lo, hi);
     }
+    this.render();
+  }
+
+  // Raises the arriving part and the fingers by z cubits above their place.
+  setLift(z) {
+    this.arriving.position.z = z;
+    this.render();
+  }
+
+  resetView() {
+    if (this.fitBox) this.fit(...this.fitBox);
     this.render();
   }
 
@@ -80,28 +120,33 @@ export class WebGLView {
   // up to the wrist.
   addFingers({cubie, axis}) {
     const a = axisVector(axis);
-    const mat = new THREE.MeshLambertMaterial({color: 0x3d434d});
+    // Mid grey with black edges: each finger reads as a plate, not a dark blob.
+    const mat = new THREE.MeshLambertMaterial({color: 0x8a929e});
+    const edge = new THREE.LineBasicMaterial({color: 0x1d2733});
     const c = new THREE.Vector3(cubie[0] + 0.5, cubie[1] + 0.5, cubie[2] + 0.5);
-    for (const s of [-1, 1]) {
-      const pad = new THREE.Mesh(
-          new THREE.BoxGeometry(a[0] ? 0.08 : 0.6, a[1] ? 0.08 : 0.6, 1.0), mat);
-      pad.position.set(c.x + s * a[0] * 0.54, c.y + s * a[1] * 0.54, c.z + 0.3);
-      this.content.add(pad);
-    }
-    const bar = new THREE.Mesh(new THREE.BoxGeometry(a[0] ? 1.16 : 0.24, a[1] ? 1.16 : 0.24, 0.12), mat);
-    bar.position.set(c.x, c.y, c.z + 0.86);
-    this.content.add(bar);
+    const add = (geo, x, y, z) => {
+      const m = new THREE.Mesh(geo, mat);
+      m.position.set(x, y, z);
+      const e = new THREE.LineSegments(new THREE.EdgesGeometry(geo), edge);
+      e.position.copy(m.position);
+      this.arriving.add(m, e);
+    };
+    for (const s of [-1, 1])
+      add(new THREE.BoxGeometry(a[0] ? 0.08 : 0.6, a[1] ? 0.08 : 0.6, 1.0),
+          c.x + s * a[0] * 0.54, c.y + s * a[1] * 0.54, c.z + 0.3);
+    add(new THREE.BoxGeometry(a[0] ? 1.16 : 0.24, a[1] ? 1.16 : 0.24, 0.12), c.x, c.y, c.z + 0.86);
+    add(new THREE.BoxGeometry(0.16, 0.16, 1.4), c.x, c.y, c.z + 1.62);  // the wrist, up to the arm
   }
 
-  // The push: a red arrow (a shaft and a head, thick enough to read) from where the part was put
-  // down to where it is pushed.
+  // The push: a magenta arrow (a shaft and a head, thick enough to read) from where the part was
+  // put down to where it is pushed. Magenta is no part's hue, so the arrow is never taken for one.
   addArrow({from, to}) {
     const f = new THREE.Vector3(...from), t = new THREE.Vector3(...to);
     const dir = t.clone().sub(f);
     const len = dir.length();
     if (len < 1e-6) return;
     dir.normalize();
-    const mat = new THREE.MeshLambertMaterial({color: 0xd0202f});
+    const mat = new THREE.MeshLambertMaterial({color: 0xc4148f});  // magenta: no part's hue
     const head = Math.min(0.45, len * 0.5);
     const turn = new THREE.Quaternion().setFromUnitVectors(new THREE.Vector3(0, 1, 0), dir);
     const shaft = new THREE.Mesh(new THREE.CylinderGeometry(0.07, 0.07, len - head, 12), mat);
@@ -125,12 +170,16 @@ export class WebGLView {
   }
 
   clear() {
-    for (const o of [...this.content.children]) {
-      this.content.remove(o);
-      if (o.geometry && o.geometry !== this.boxGeo && o.geometry !== this.edgeGeo) o.geometry.dispose();
-      if (o.material && o.material.dispose) o.material.dispose();
-      if (o.dispose) o.dispose();
-    }
+    const drop = (group) => {
+      for (const o of [...group.children]) {
+        group.remove(o);
+        if (o.isGroup) drop(o);
+        if (o.geometry && o.geometry !== this.boxGeo && o.geometry !== this.edgeGeo) o.geometry.dispose();
+        if (o.material && o.material.dispose) o.material.dispose();
+        if (o.dispose) o.dispose();
+      }
+    };
+    drop(this.content);
   }
 
   render() {
