@@ -64,7 +64,7 @@ async function main() {
     await page.waitForSelector('[data-testid=census]');
     await page.waitForSelector('[data-testid=target-view]');
     await sleep(300);
-    await page.locator('[data-testid=job-view]').screenshot({path: out('dashboard-no-plan.png')});
+    await page.screenshot({path: out('dashboard-no-plan.png'), fullPage: true});
 
     await page.setViewportSize({width: 400, height: 860});
     await page.goto(`${daemon.base}/#/`);
