@@ -18,5 +18,6 @@ int census_command(const Args& args);   // census_cmd.cc
 int check_command(const Args& args);    // check_cmd.cc
 int figures_command(const Args& args);  // figures_cmd.cc: list the shipped library
 int val2_command(const Args& args);     // val2_cmd.cc: plan JSON -> VAL II
+int advise_command(const Args& args);   // advise_cmd.cc: a layout that makes a figure buildable
 
 }  // namespace somaplan::cli

@@ -22,6 +22,7 @@ constexpr Command kCommands[] = {
     {"check", somaplan::cli::check_command, "replay a plan JSON against RULES.md"},
     {"figures", somaplan::cli::figures_command, "list the shipped shapes and part sets"},
     {"val2", somaplan::cli::val2_command, "translate a plan JSON into a VAL II program"},
+    {"advise", somaplan::cli::advise_command, "a layout of the parts that makes a figure buildable"},
 };
 
 void usage(std::FILE* out) {

@@ -38,6 +38,7 @@ const std::map<std::string, std::set<std::string>> kStageMayInclude = {
     {"check", {"core", "geometry", "input", "plan"}},
     {"assemble", {"core", "geometry", "input", "plan", "solve", "check"}},
     {"val2", {"core", "geometry", "input", "plan", "assemble"}},
+    {"advise", {"core", "geometry", "input", "plan", "solve", "check", "assemble"}},
 };
 
 struct Include {

@@ -1,0 +1,406 @@
+// Presentation advice: one pass over the solutions, a dynamic program per solution (advise.h).
+#include "somaplan/advise/advise.h"
+
+#include <algorithm>
+#include <atomic>
+#include <tuple>
+#include <unordered_map>
+
+#include "advise/pose_reach.h"
+#include "assemble/ordering.h"
+#include "assemble/pads.h"
+#include "somaplan/core/errors.h"
+#include "somaplan/solve/solver.h"
+
+namespace somaplan {
+
+const char* to_string(AdviceStatus s) {
+  switch (s) {
+    case AdviceStatus::defaults_work:
+      return "defaults_work";
+    case AdviceStatus::advised:
+      return "advised";
+    case AdviceStatus::impossible:
+      return "impossible";
+    case AdviceStatus::bored:
+      return "bored";
+    case AdviceStatus::cancelled:
+      return "cancelled";
+  }
+  return "?";
+}
+
+namespace detail {
+namespace {
+
+constexpr int kFailures = static_cast<int>(Failure::bored) + 1;
+
+PartMask bit(int p) {
+  return PartMask{1} << p;
+}
+
+// One part's cheapest way to take a put grasp (a key): over every pose reaching it within the
+// limit, the least (moved, manipulations), encoded as moved * weight + 2 * manipulations. -1: no
+// pose reaches it.
+struct Choice {
+  int32_t code = -1;
+  int pose = -1;
+};
+
+// The assemblage states of one program: dense for small part sets, hashed beyond.
+struct Best {
+  int32_t cost = -1;  // sum of entry codes (+1 for the push)
+  int8_t part = -1, option = -1;
+  bool pushed = false;
+};
+
+class States {
+ public:
+  explicit States(int n) : dense_(n <= 16) {
+    if (dense_) values_.assign(size_t{1} << n, Best{});
+  }
+  Best get(PartMask s) const {
+    if (dense_) return values_[s];
+    auto it = sparse_.find(s);
+    return it == sparse_.end() ? Best{} : it->second;
+  }
+  void put(PartMask s, Best b) {
+    if (dense_)
+      values_[s] = b;
+    else
+      sparse_[s] = b;
+  }
+  void clear() {
+    if (dense_)
+      std::fill(values_.begin(), values_.end(), Best{});
+    else
+      sparse_.clear();
+  }
+
+ private:
+  bool dense_;
+  std::vector<Best> values_;
+  std::unordered_map<PartMask, Best> sparse_;
+};
+
+// The best order over every layout at once for one solution: best_order's program (ordering.h)
+// with the entry cost of a part the code of its cheapest pose for the chosen grasp.
+struct LayoutProgram {
+  const SolutionModel& m;
+  // [part][key]; a solution lists its parts in part-set order (solver.h), so the model's part
+  // index is the part's.
+  const std::vector<std::vector<Choice>>& choice;
+  bool allow_push;
+  States& best;
+  uint64_t* states;
+
+  int32_t code(int p, const PutOption& o) const { return choice[p][o.node].code; }
+
+  // Returns the cost at the full assemblage, or -1; *order gets (part, option, pushed).
+  int32_t run(std::vector<OrderEntry>* order) {
+    best.clear();
+    std::vector<PartMask> layer{0}, next;
+    best.put(0, Best{0, -1, -1, false});
+    for (int depth = 0; depth < m.n; ++depth) {
+      next.clear();
+      const bool last = depth == m.n - 1;
+      for (PartMask s : layer) {
+        ++*states;
+        // Dead-part rule (as best_order): a missing part refuted by 4.1 or by 4.3/4.4 on every
+        // reachable grasp at S is refuted at every larger S, so S leads nowhere. The push
+        // escape is checked only where the part could be last.
+        bool dead = false;
+        for (int p = 0; p < m.n && !dead; ++p) {
+          if (s & bit(p)) continue;
+          const PartEntry& e = m.parts[p];
+          if (e.above & s) dead = true;
+          if (dead || (allow_push && !e.push.empty())) continue;
+          dead = true;
+          for (const PutOption& o : e.straight)
+            if (code(p, o) >= 0 && !((o.fingers | o.gripper) & s)) {
+              dead = false;
+              break;
+            }
+        }
+        if (dead) continue;
+        const int32_t cs = best.get(s).cost;
+        for (int p = 0; p < m.n; ++p) {
+          if (s & bit(p)) continue;
+          const PartEntry& e = m.parts[p];
+          if (e.above & s) continue;                          // 4.1 path
+          if (e.unsupportable || (e.support & ~s)) continue;  // 4.2 support
+          int32_t entry = -1;
+          int option = -1;
+          bool pushed = false;
+          auto scan = [&](const std::vector<PutOption>& opts, bool is_push) {
+            for (size_t i = 0; i < opts.size(); ++i) {
+              const PutOption& o = opts[i];
+              if ((o.fingers | o.gripper) & s) continue;  // 4.3 fingers, 4.4 gripper
+              int32_t c = code(p, o);
+              if (c < 0) continue;  // 5: no pose reaches it within the limit
+              c += is_push ? 1 : 0;
+              if (entry < 0 || c < entry) {
+                entry = c;
+                option = static_cast<int>(i);
+                pushed = is_push;
+              }
+            }
+          };
+          scan(e.straight, false);
+          if (last && allow_push) scan(e.push, true);
+          if (entry < 0) continue;
+          const PartMask t = s | bit(p);
+          const int32_t ct = cs + entry;
+          const Best old = best.get(t);
+          if (old.cost < 0) next.push_back(t);
+          if (old.cost < 0 || ct < old.cost)
+            best.put(t, Best{ct, static_cast<int8_t>(p), static_cast<int8_t>(option), pushed});
+        }
+      }
+      layer.swap(next);
+    }
+    const Best full = best.get(m.all);
+    if (full.cost < 0) return -1;
+    order->clear();
+    for (PartMask s = m.all; s != 0;) {
+      const Best b = best.get(s);
+      order->push_back(OrderEntry{b.part, b.option, b.pushed});
+      s &= ~bit(b.part);
+    }
+    std::reverse(order->begin(), order->end());
+    return full.cost;
+  }
+};
+
+Failure classify(const Verdict& v, bool pad_cycle) {
+  if (v.with_push <= kFailsPath) return Failure::path;
+  if (v.with_push == kFailsSupport) return Failure::support;
+  if (v.with_push == kFailsFingers) return Failure::finger_clearance;
+  if (v.with_push == kFailsGripper) return Failure::gripper_clearance;
+  if (v.with_push == kGraspable) return Failure::regrasp_impossible;
+  if (pad_cycle) return Failure::pad_cycle;
+  return Failure::none;
+}
+
+std::string plural(uint64_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+// The verdict in words, for an impossible figure.
+std::string impossible_reason(const Advice& a, int max_m) {
+  if (a.solutions == 0) return "no solution: the parts cannot fill the shape";
+  const std::string limit = "at most " + plural(max_m, "regrasp", "regrasps");
+  if (a.solutions_unreachable == a.solutions)
+    return "every one of the " + plural(a.solutions, "solution", "solutions") +
+           " needs a part orientation that no presentation and " + limit + " reach";
+  struct Named {
+    Failure f;
+    const char* words;
+  };
+  const Named names[] = {
+      {Failure::path, "a part below another's path for every order (4.1)"},
+      {Failure::support, "support fails for every order (4.2)"},
+      {Failure::finger_clearance, "finger clearance fails for every order (4.3)"},
+      {Failure::gripper_clearance, "gripper clearance fails for every order (4.4)"},
+      {Failure::regrasp_impossible,
+       "every order needs a put grasp no presentation reaches within the limit (5)"},
+      {Failure::pad_cycle, "parts interlocked along an axis (7)"},
+  };
+  std::vector<std::string> parts;
+  if (a.solutions_unreachable)
+    parts.push_back(std::to_string(a.solutions_unreachable) +
+                    " need a part orientation that no presentation and " + limit + " reach");
+  for (const Named& n : names) {
+    const uint64_t c = a.failures[static_cast<int>(n.f)];
+    if (c == 0) continue;
+    if (c == a.solutions)
+      return "for every one of the " + plural(c, "solution", "solutions") + ", " + n.words;
+    parts.push_back(std::to_string(c) + ": " + n.words);
+  }
+  std::string out =
+      "no layout makes it assemblable; of " + plural(a.solutions, "solution", "solutions");
+  for (size_t i = 0; i < parts.size(); ++i) out += (i ? "; " : ", ") + parts[i];
+  return out;
+}
+
+}  // namespace
+}  // namespace detail
+
+Advice advise(const Shape& target, const PoseTables& tables, const AdviceOptions& options,
+              PlanControl* control) {
+  using namespace detail;
+  const int64_t start = now_ns();
+  const PartSet& parts = tables.parts;
+  const RobotSettings& robot = tables.robot;
+  validate(target, parts, kDefaultMaxCells);
+  const PoseReach& reach = *tables.reach;
+  const int n = static_cast<int>(parts.size());
+  const int max_m = robot.max_manipulations;
+  // moved outweighs every sum of 2 * manipulations + pushes.
+  const int32_t weight = 2 * n * max_m + 2;
+
+  // Per part and key, the cheapest pose: (moved, manipulations), the lower pose index on ties.
+  std::vector<std::vector<Choice>> by_part(n);
+  std::vector<PartRegrasp> merged;
+  bool all_reachable = true;
+  for (int p = 0; p < n; ++p) {
+    const PartReach& pr = reach.parts[p];
+    merged.push_back(pr.merged);
+    for (bool r : pr.merged.reachable) all_reachable = all_reachable && r;
+    for (const std::vector<int8_t>& costs : pr.cost) {
+      Choice best;
+      for (size_t i = 0; i < costs.size(); ++i) {
+        if (costs[i] < 0) continue;
+        const int moved = static_cast<int>(i) != tables.poses[p].default_pose;
+        const int32_t code = moved * weight + 2 * costs[i];
+        if (best.code < 0 || code < best.code) best = Choice{code, static_cast<int>(i)};
+      }
+      by_part[p].push_back(best);
+    }
+  }
+
+  Advice a;
+  a.failures.assign(kFailures, 0);
+  const int64_t deadline =
+      options.boredom ? start + static_cast<int64_t>(robot.job_deadline_s * 1e9) : 0;
+  SolverOptions so;
+  so.threads = 1;  // deterministic order: the earlier solution wins ties
+  // Orientations no pose reaches are dropped before the search (as plan_assembly does); where
+  // every orientation is reachable the solver may expand symmetry orbits instead (faster).
+  if (!all_reachable)
+    so.allow_orientation = [&merged](int part, int o) {
+      return static_cast<bool>(merged[part].reachable[o]);
+    };
+  SolveControl sc;
+  std::atomic<bool> bored{false}, cancelled{false};
+  sc.should_stop = [&]() {
+    if (deadline && now_ns() > deadline) bored.store(true);
+    if (control && control->cancel.load()) cancelled.store(true);
+    return bored.load() || cancelled.load();
+  };
+
+  SolutionModel model;
+  States states(n);
+  std::vector<OrderEntry> order;
+  // The best so far: (moved, manipulations, pushes, pads, solution), and its poses.
+  using Key = std::tuple<int, int, int, int, uint64_t>;
+  bool found = false;
+  Key best_key{};
+  std::vector<int> best_poses;
+  auto sink = [&](const Solution& s) -> bool {
+    if (control && control->cancel.load()) {
+      cancelled.store(true);
+      return false;
+    }
+    const uint64_t index = a.solutions_examined++;
+    if (control) control->solutions_examined.store(a.solutions_examined);
+    build_model(target, parts, s, merged, &model);
+    const Pads pads = pad_offsets(model.touch_x, model.touch_y);
+    int32_t cost = -1;
+    if (!pads.cycle) {
+      LayoutProgram prog{model, by_part, robot.allow_last_push, states, &a.states};
+      cost = prog.run(&order);
+    }
+    if (cost < 0) {
+      // Why not, under the best presentation of every part at once (the census verdict).
+      OrderStats os;
+      const Verdict v = verdict(model, max_m, robot.allow_last_push, &os);
+      ++a.failures[static_cast<int>(classify(v, pads.cycle))];
+    } else {
+      int pad_sum = 0;
+      for (int i = 0; i < n; ++i) pad_sum += pads.x[i] + pads.y[i];
+      const int moved = cost / weight, rest = cost % weight;
+      const Key key{moved, rest / 2, rest % 2, pad_sum, index};
+      if (!found || key < best_key) {
+        found = true;
+        best_key = key;
+        best_poses.assign(n, 0);
+        for (const OrderEntry& e : order) {
+          const PartEntry& pe = model.parts[e.part];
+          const PutOption& o = (e.pushed ? pe.push : pe.straight)[e.option];
+          best_poses[s.parts[e.part].part] = by_part[s.parts[e.part].part][o.node].pose;
+        }
+      }
+      if (moved == 0) return false;  // the defaults work: nothing can be preferred to them
+    }
+    if (deadline && now_ns() > deadline) {
+      bored.store(true);
+      return false;
+    }
+    return true;
+  };
+  solve(target, parts, SolveMode::all, so, &sc, sink);
+
+  const int moved_count = found ? std::get<0>(best_key) : 0;
+  if (found) {
+    std::tie(std::ignore, a.manipulations, a.pushes, a.pads, a.solution_index) = best_key;
+    a.status = moved_count == 0 ? AdviceStatus::defaults_work : AdviceStatus::advised;
+  } else if (cancelled.load()) {
+    a.status = AdviceStatus::cancelled;
+  } else if (bored.load()) {
+    a.status = AdviceStatus::bored;
+  } else {
+    a.status = AdviceStatus::impossible;
+  }
+  // A verdict found is a verdict, even if the deadline passed after it.
+  if (found && moved_count > 0 && (bored.load() || cancelled.load()))
+    a.status = cancelled.load() ? AdviceStatus::cancelled : AdviceStatus::bored;
+
+  a.layout = tables.defaults;
+  // Also when bored after a layout was found: the best so far, not proved the least moved.
+  if (found && moved_count > 0) {
+    for (int p = 0; p < n; ++p) {
+      const PartPoses& pp = tables.poses[p];
+      if (best_poses[p] == pp.default_pose) continue;
+      for (Presentation& pr : a.layout)
+        if (pr.part == pp.part) pr.cells = pp.poses[best_poses[p]];
+      a.moved.push_back(pp.part);
+    }
+  }
+
+  if (a.status == AdviceStatus::impossible) {
+    a.solutions = a.solutions_examined;
+    if (!all_reachable) {
+      // The solutions the filter kept from the search: count them all, unfiltered.
+      SolverOptions count;
+      count.threads = 1;
+      SolveControl cc;
+      cc.should_stop = sc.should_stop;
+      const SolveStats st = solve(target, parts, SolveMode::count, count, &cc, {});
+      if (st.cancelled) {
+        a.status = cancelled.load() ? AdviceStatus::cancelled : AdviceStatus::bored;
+      } else {
+        a.solutions = st.solutions;
+        a.solutions_unreachable = st.solutions - a.solutions_examined;
+      }
+    }
+  }
+
+  switch (a.status) {
+    case AdviceStatus::defaults_work:
+      a.reason = "the default layout is assemblable";
+      break;
+    case AdviceStatus::advised: {
+      a.reason = "moving " + plural(a.moved.size(), "part", "parts") + " (";
+      for (size_t i = 0; i < a.moved.size(); ++i) a.reason += (i ? ", " : "") + a.moved[i];
+      a.reason += ") from the default layout makes it assemblable: " +
+                  plural(a.manipulations, "manipulation", "manipulations") + ", " +
+                  plural(a.pushes, "push", "pushes") + ", " + plural(a.pads, "pad", "pads");
+      break;
+    }
+    case AdviceStatus::impossible:
+      a.reason = impossible_reason(a, max_m);
+      break;
+    case AdviceStatus::bored:
+      a.reason = "bored: the deadline passed after " +
+                 plural(a.solutions_examined, "solution", "solutions") + ", before a verdict";
+      break;
+    case AdviceStatus::cancelled:
+      a.reason = "cancelled";
+      break;
+  }
+  a.seconds = (now_ns() - start) * 1e-9;
+  return a;
+}
+
+}  // namespace somaplan
