@@ -13,6 +13,7 @@
 #include "somaplan/check/check.h"
 #include "somaplan/input/io.h"
 #include "somaplan/input/library.h"
+#include "somaplan/plan/plan_json.h"
 
 namespace somaplan {
 namespace {
@@ -259,6 +260,80 @@ TEST(Advice, ImpossibleSaysWhyInCounts) {
   EXPECT_EQ(none.status, AdviceStatus::impossible);
   EXPECT_EQ(none.solutions, 0u);
   EXPECT_NE(none.reason.find("no solution"), std::string::npos) << none.reason;
+}
+
+}  // namespace
+}  // namespace somaplan
+
+namespace somaplan {
+namespace {
+
+// RULES.md 9: plans say where their presentations and robot came from; the checker holds a
+// plan that claims the defaults to them.
+TEST(PlanOrigin, DefaultsAreClaimedAndHeldToTheDefaults) {
+  PlanResult r;
+  ASSERT_TRUE(plannable(figure("cube").shape, soma(), soma_tables().defaults, RobotSettings{}, &r));
+  Plan plan = r.plans[0];
+  EXPECT_EQ(plan.origin.presentations, Origin::defaults);
+  EXPECT_EQ(plan.origin.robot, Origin::defaults);
+  EXPECT_EQ(plan_from_json(plan_to_json(plan)).origin.presentations, Origin::defaults);
+
+  // The same plan with one part presented in another legal pose, still claiming the defaults.
+  Plan moved = plan;
+  for (Step& s : moved.steps)
+    if (s.part == "zed") s.presented = soma_tables().poses[3].poses[1];
+  auto v = check_plan(moved);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_EQ(v->rule, "9 default presentations") << to_string(*v);
+  // A location swapped: also not the defaults.
+  Plan swapped = plan;
+  std::swap(swapped.steps[0].location, swapped.steps[1].location);
+  v = check_plan(swapped);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_EQ(v->rule, "9 default presentations") << to_string(*v);
+  // A robot with a third manipulation allowed, claiming the default robot.
+  Plan robot = plan;
+  robot.robot.max_manipulations = 3;
+  v = check_plan(robot);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_EQ(v->rule, "9 default robot") << to_string(*v);
+  robot.origin.robot = Origin::job;  // given by the job: nothing claimed
+  EXPECT_FALSE(check_plan(robot).has_value());
+}
+
+TEST(PlanOrigin, AdvisedPlansClaimNoDefaultsAndPass) {
+  const Advice a = advise(figure("arch").shape, soma_tables(), complete(), nullptr);
+  ASSERT_EQ(a.status, AdviceStatus::advised) << a.reason;
+  PlanResult r;
+  ASSERT_TRUE(plannable(figure("arch").shape, soma(), a.layout, RobotSettings{}, &r));
+  EXPECT_EQ(r.plans[0].origin.presentations, Origin::job);
+  Plan claimed = r.plans[0];
+  claimed.origin.presentations = Origin::defaults;  // a false claim
+  auto v = check_plan(claimed);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_EQ(v->rule, "9 default presentations");
+  EXPECT_EQ(v->part, "zed");
+}
+
+TEST(PlanOrigin, OtherPartSetsDefaultsFollowTheRuleTheCheckerReads) {
+  // The checker's own reading of RULES.md 2 for other sets agrees with default_layout.
+  const PartSet parts = small_parts({"##\n#.", "###", "###\n.#."});
+  PlanResult r;
+  bool planned = false;
+  for (const char* shape :
+       {"#####\n#####\n", "##\n##\n\n##\n##\n\n##\n..\n", "####\n\n####\n\n##..\n",
+        "###\n###\n\n###\n#..\n", "###\n##.\n\n###\n##.\n"})
+    if (!planned)
+      planned =
+          plannable(parse_shape_text(shape), parts, default_layout(parts), RobotSettings{}, &r);
+  ASSERT_TRUE(planned);
+  EXPECT_EQ(r.plans[0].origin.presentations, Origin::defaults);
+  Plan flat = r.plans[0];
+  for (Step& s : flat.steps)  // the tee lying flat has no isolated cubie up; standing it has
+    if (s.part == "p2") s.presented = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {1, 1, 0}};
+  auto v = check_plan(flat);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_EQ(v->rule, "9 default presentations") << to_string(*v);
 }
 
 }  // namespace

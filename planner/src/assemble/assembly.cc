@@ -20,6 +20,7 @@
 #include "regrasp.h"
 #include "somaplan/check/check.h"
 #include "somaplan/core/errors.h"
+#include "somaplan/plan/plan_json.h"
 #include "somaplan/solve/solver.h"
 #include "somaplan/assemble/wrist.h"
 
@@ -66,7 +67,35 @@ struct Job {
   const RobotSettings& robot;
   std::vector<const Presentation*> presented;  // per part
   std::vector<PartRegrasp> regrasp;            // per part
+  PlanOrigin origin;                           // RULES.md 9, stated in every plan
 };
+
+// RULES.md 9: a layout is the default when every part is presented at its default location in
+// its default pose (a turn about the vertical changes nothing); a robot when every setting a
+// plan depends on is the default (the boredom budgets change no plan).
+PlanOrigin plan_origin(const Layout& layout, const PartSet& parts, const RobotSettings& robot) {
+  auto canonical = [](const Cells& cells) {
+    Cells best = normalize(cells);
+    for (int k = 1; k < 4; ++k) best = std::min(best, normalize(rotate(cells, axis_turn(2, k))));
+    return best;
+  };
+  PlanOrigin o;
+  const Layout defaults = default_layout(parts);
+  bool same = layout.size() == defaults.size();
+  for (const Presentation& d : defaults) {
+    auto it = std::find_if(layout.begin(), layout.end(),
+                           [&](const Presentation& p) { return p.part == d.part; });
+    same = same && it != layout.end() && it->location == d.location &&
+           canonical(it->cells) == canonical(d.cells);
+  }
+  o.presentations = same ? Origin::defaults : Origin::job;
+  RobotSettings r = robot;
+  const RobotSettings def;
+  r.solution_budget_s = def.solution_budget_s;
+  r.job_deadline_s = def.job_deadline_s;
+  o.robot = robot_to_json(r) == robot_to_json(def) ? Origin::defaults : Origin::job;
+  return o;
+}
 
 Job prepare(const Shape& target, const PartSet& parts, const Layout& layout,
             const RobotSettings& robot) {
@@ -80,7 +109,7 @@ Job prepare(const Shape& target, const PartSet& parts, const Layout& layout,
     throw InputError(
         "too_many_parts", "parts",
         "the assembly planner handles at most " + std::to_string(kMaxOrderParts) + " parts");
-  Job job{target, parts, robot, {}, {}};
+  Job job{target, parts, robot, {}, {}, plan_origin(layout, parts, robot)};
   for (const Part& p : parts) {
     auto it = std::find_if(layout.begin(), layout.end(),
                            [&](const Presentation& pr) { return pr.part == p.name; });
@@ -131,6 +160,7 @@ Plan build_plan(const Job& job, const Solution& s, const SolutionModel& m, const
   plan.parts = job.parts;
   plan.robot = job.robot;
   plan.centre = centre_cell(job.target);
+  plan.origin = job.origin;
   for (const OrderEntry& e : order.entries) {
     const PlacedPart& placed = s.parts[e.part];
     const PartEntry& pe = m.parts[e.part];

@@ -1,7 +1,9 @@
 // The plan checker's replay (check.h): the assemblage grows step by step and every rule is
 // tested in the order the robot meets it.
 //
-// Order within a step: 1 parts (the part exists, enters once), 2 location, 2 presented, 6 stable
+// Before the steps: 1 target, 1 part set, 2 centre, 9 default robot (when the plan claims it).
+// Order within a step: 1 parts (the part exists, enters once), 2 location, 2 presented,
+// 9 default presentations (when the plan claims them), 6 stable
 // (presented), 3 acquisition, 5 count, each manipulation (5 tilt, 5.1 table, 6 stable, 5.1
 // bottom, 5.2 ...), 1 congruent, 5 chain, 1 cover, 4.1 path, 4.2 support, then either the push
 // (4 push ...) or 4.3 fingers and 4.4 clearance. After the last step: 1 parts (every part
@@ -36,6 +38,8 @@ std::optional<Violation> check_plan(const Plan& plan) {
   if (auto v = rule1_target(plan.target)) return at(v, -1, "");
   if (auto v = rule1_part_set(plan.parts, plan.target)) return at(v, -1, "");
   if (auto v = rule2_centre(plan.target, plan.centre)) return at(v, -1, "");
+  if (plan.origin.robot == Origin::defaults)
+    if (auto v = rule9_default_robot(plan.robot)) return at(v, -1, "");
 
   Assemblage assemblage(plan.target.cells, plan.parts);
   std::vector<int> entered(plan.parts.size(), -1);  // step at which each part entered
@@ -63,6 +67,9 @@ std::optional<Violation> check_plan(const Plan& plan) {
                                              plan.steps[j].part + "'s (step " + std::to_string(j) +
                                              ")"));
     if (auto v = rule2_presented(part, s.presented, sa, sb)) return fail(v);
+    if (plan.origin.presentations == Origin::defaults)
+      if (auto v = rule9_default_presentation(plan.parts, part, s.location, s.presented))
+        return fail(v);
     if (auto v = rule6_stable(s.presented, "the presented pose")) return fail(v);
     if (auto v = rule3_acquisition(s.presented, s.acquisition, s.acquire_grasp)) return fail(v);
 

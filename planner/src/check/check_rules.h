@@ -137,4 +137,14 @@ std::optional<Violation> rule7_pad_offsets(const std::vector<const Cells*>& fina
                                            const std::vector<std::string>& names,
                                            std::vector<std::pair<int, int>>& offsets);
 
+// 9: a plan claiming the default robot has the robot defaults RULES.md states (check_defaults.cc).
+std::optional<Violation> rule9_default_robot(const RobotSettings& robot);
+// 9: a plan claiming the default presentations presents the part as RULES.md 2 says: the
+// table for the Soma set (location and pose, up to a turn about the vertical), the rule for
+// other part sets (isolated cubie up where a stable pose has one, else more than one layer with
+// the fewest top cubies).
+std::optional<Violation> rule9_default_presentation(const PartSet& parts, const Part& part,
+                                                    const std::string& location,
+                                                    const Cells& presented);
+
 }  // namespace somaplan::check

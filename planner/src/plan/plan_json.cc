@@ -353,6 +353,32 @@ Layout layout_from_json(const json& j, const std::string& where) {
   return layout;
 }
 
+const char* to_string(Origin o) {
+  switch (o) {
+    case Origin::defaults:
+      return "defaults";
+    case Origin::job:
+      return "job";
+    case Origin::advice:
+      return "advice";
+  }
+  return "?";
+}
+
+namespace {
+
+Origin origin_from_json(const json& j, const std::string& where, bool advice_allowed) {
+  const std::string v = string_value(j, where);
+  if (v == "defaults") return Origin::defaults;
+  if (v == "job") return Origin::job;
+  if (v == "advice" && advice_allowed) return Origin::advice;
+  fail("bad_origin", where,
+       std::string("expected \"defaults\", \"job\"") + (advice_allowed ? " or \"advice\"" : "") +
+           ", got \"" + v + "\"");
+}
+
+}  // namespace
+
 json plan_to_json(const Plan& plan) {
   json steps = json::array();
   for (const Step& s : plan.steps) steps.push_back(step_to_json(s));
@@ -362,12 +388,16 @@ json plan_to_json(const Plan& plan) {
               {"robot", robot_to_json(plan.robot)},
               {"centre", cell_to_json(plan.centre)},
               {"steps", std::move(steps)},
+              {"origin",
+               {{"presentations", to_string(plan.origin.presentations)},
+                {"robot", to_string(plan.origin.robot)}}},
               {"stats", stats_to_json(plan.stats)}};
 }
 
 Plan plan_from_json(const json& j) {
   const std::string root;
-  expect_object(j, root, {"format", "target", "parts", "robot", "centre", "steps", "stats"});
+  expect_object(j, root,
+                {"format", "target", "parts", "robot", "centre", "steps", "origin", "stats"});
   const json& format = member(j, root, "format");
   if (!format.is_string() || format.get<std::string>() != kPlanFormat)
     fail("bad_format", "format", std::string("expected \"") + kPlanFormat + "\"");
@@ -376,8 +406,7 @@ Plan plan_from_json(const json& j) {
   const json& target = member(j, root, "target");
   expect_object(target, "target", {"name", "cells"});
   // The name is optional, as shape_to_json (io.h) leaves an empty one out.
-  if (target.contains("name"))
-    plan.target.name = string_value(target.at("name"), "target.name");
+  if (target.contains("name")) plan.target.name = string_value(target.at("name"), "target.name");
   plan.target.cells = cells_from_json(member(target, "target", "cells"), "target.cells");
 
   const json& parts = member(j, root, "parts");
@@ -399,6 +428,13 @@ Plan plan_from_json(const json& j) {
   for (size_t i = 0; i < steps.size(); ++i)
     plan.steps.push_back(step_from_json(steps[i], index_path("steps", i)));
 
+  // RULES.md 9. Optional for plans written before it existed: absent, the plan claims nothing.
+  if (auto it = j.find("origin"); it != j.end()) {
+    expect_object(*it, "origin", {"presentations", "robot"});
+    plan.origin.presentations =
+        origin_from_json(member(*it, "origin", "presentations"), "origin.presentations", true);
+    plan.origin.robot = origin_from_json(member(*it, "origin", "robot"), "origin.robot", false);
+  }
   if (auto it = j.find("stats"); it != j.end()) plan.stats = stats_from_json(*it, "stats");
   return plan;
 }

@@ -72,12 +72,29 @@ struct PlanStats {
   uint64_t solution_index = 0;  // which fixed-position solution this plan came from
 };
 
+// RULES.md 9: where the plan's presentations and robot settings came from. A plan that claims
+// the defaults is held to them by the checker (RULES.md 2's table and rule for other part sets;
+// the robot defaults RULES.md states); "job" and "advice" claim nothing beyond the plan itself.
+enum class Origin {
+  defaults,  // RULES.md 2 (presentations) or 1, 4, 5, 7 (robot)
+  job,       // given by the job
+  advice,    // presentations only: advised (advise.h), some parts moved from their default pose
+};
+
+struct PlanOrigin {
+  Origin presentations = Origin::job;
+  Origin robot = Origin::job;
+};
+
+const char* to_string(Origin o);  // "defaults", "job", "advice"
+
 struct Plan {
   Shape target;
   PartSet parts;
   RobotSettings robot;
   Cell centre;  // RULES.md section 2
   std::vector<Step> steps;
+  PlanOrigin origin;
   PlanStats stats;
 };
 
