@@ -179,8 +179,15 @@ api::JobSpec parse_job_request(std::string_view body) {
   if (j.contains("options")) apply_options(j["options"], spec);
 
   validate(spec.shape, spec.parts, kDefaultMaxCells);
-  spec.layout =
-      j.contains("layout") ? layout_from_json(j["layout"], "layout") : default_layout(spec.parts);
+  // "layout": "advise" asks the engine for presentation advice (advise.h); the default layout
+  // is where the advice starts.
+  spec.advise = j.contains("layout") && j["layout"].is_string();
+  if (spec.advise && j["layout"].get<std::string>() != "advise")
+    fail("bad_layout", "layout",
+         "expected a layout (an array of presentations) or the string \"advise\", got \"" +
+             j["layout"].get<std::string>() + "\"");
+  spec.layout = j.contains("layout") && !spec.advise ? layout_from_json(j["layout"], "layout")
+                                                     : default_layout(spec.parts);
   validate_layout(spec.layout, spec.parts);
   return spec;
 }

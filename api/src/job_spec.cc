@@ -2,11 +2,11 @@
 
 #include <algorithm>
 
+#include "somaplan/api/sha256.h"
+#include "somaplan/assemble/plan_transform.h"
 #include "somaplan/core/errors.h"
 #include "somaplan/input/io.h"
 #include "somaplan/plan/plan_json.h"
-#include "somaplan/assemble/plan_transform.h"
-#include "somaplan/api/sha256.h"
 
 namespace somaplan::api {
 namespace {
@@ -25,10 +25,13 @@ json options_to_json(const PlanOptions& o) {
 
 // Everything but the shape, in the one order the keys hash.
 json rest_to_json(const JobSpec& spec) {
-  return {{"parts", parts_to_json(spec.parts)},
-          {"layout", layout_to_json(sorted_layout(spec.layout))},
-          {"robot", robot_to_json(spec.robot)},
-          {"options", options_to_json(spec.options)}};
+  json j = {{"parts", parts_to_json(spec.parts)},
+            {"layout", layout_to_json(sorted_layout(spec.layout))},
+            {"robot", robot_to_json(spec.robot)},
+            {"options", options_to_json(spec.options)}};
+  // Only when asked, so that the keys of every other job stay what they were.
+  if (spec.advise) j["advise"] = true;
+  return j;
 }
 
 const json& member(const json& j, const char* key) {
@@ -57,6 +60,7 @@ JobSpec spec_from_json(const json& j) {
   spec.options.best_k = o.at("best_k").get<int>();
   spec.options.boredom = o.at("boredom").get<bool>();
   spec.options.max_solutions = o.at("max_solutions").get<uint64_t>();
+  spec.advise = j.value("advise", false);
   return spec;
 }
 

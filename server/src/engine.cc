@@ -2,15 +2,18 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
+#include <optional>
 #include <random>
 
+#include "somaplan/advise/advise.h"
+#include "somaplan/api/sha256.h"
+#include "somaplan/assemble/plan_transform.h"
 #include "somaplan/check/check.h"
 #include "somaplan/core/errors.h"
 #include "somaplan/input/io.h"
 #include "somaplan/plan/plan_json.h"
-#include "somaplan/assemble/plan_transform.h"
-#include "somaplan/api/sha256.h"
 
 namespace somaplan::server {
 
@@ -47,6 +50,30 @@ json outcome_json(const PlanResult& r) {
           // removes every solution, solutions_examined is 0 and this is the reason.
           {"placements_unreachable", r.placements_removed},
           {"planning_s", r.seconds}};
+}
+
+// Presentation advice in a job's outcome (issue 14): what was advised, which parts moved from
+// their default pose and why, and whether advice would make a no_plan job buildable.
+json advice_json(const Advice& a, bool asked) {
+  json j = {{"asked", asked},
+            {"status", to_string(a.status)},
+            {"would_help", a.status == AdviceStatus::advised},
+            {"moved", a.moved},
+            {"reason", a.reason},
+            {"advice_s", a.seconds}};
+  if (a.status == AdviceStatus::advised || a.status == AdviceStatus::defaults_work)
+    j["layout"] = layout_to_json(a.layout);
+  return j;
+}
+
+bool is_default_layout(const Layout& layout, const PartSet& parts) {
+  const Layout d = default_layout(parts);
+  return layout.size() == d.size() && std::all_of(d.begin(), d.end(), [&](const Presentation& p) {
+           return std::any_of(layout.begin(), layout.end(), [&](const Presentation& q) {
+             return q.part == p.part && q.location == p.location &&
+                    sorted(q.cells) == sorted(p.cells);
+           });
+         });
 }
 
 const char* stage_name(int stage) {
@@ -374,9 +401,30 @@ void Engine::run_job(const JobRecord& job, const std::string& owner) {
   ++counters_.planner_runs;
   PlanResult result;
   std::string failure;
+  std::optional<Advice> advice;
   try {
-    result = plan_assembly(spec.shape, spec.parts, spec.layout, spec.robot, spec.options,
-                           &running->control);
+    if (spec.advise) {
+      // "layout": "advise": plan with the advised layout; no layout, no plan (the reason is in
+      // the outcome's advice).
+      advice = advise(spec.shape, build_pose_tables(spec.parts, spec.robot),
+                      AdviceOptions{spec.options.boredom}, &running->control);
+      if (advice->status == AdviceStatus::advised || advice->status == AdviceStatus::defaults_work)
+        result = plan_assembly(spec.shape, spec.parts, advice->layout, spec.robot, spec.options,
+                               &running->control);
+      else if (advice->status != AdviceStatus::impossible)
+        result.status =
+            advice->status == AdviceStatus::bored ? PlanStatus::bored : PlanStatus::cancelled;
+      if (advice->status == AdviceStatus::advised)
+        for (Plan& p : result.plans) p.origin.presentations = Origin::advice;
+    } else {
+      result = plan_assembly(spec.shape, spec.parts, spec.layout, spec.robot, spec.options,
+                             &running->control);
+      // A no_plan job with the default layout says whether advice would help.
+      if (result.status == PlanStatus::no_plan && result.plans.empty() &&
+          is_default_layout(spec.layout, spec.parts))
+        advice = advise(spec.shape, build_pose_tables(spec.parts, spec.robot),
+                        AdviceOptions{spec.options.boredom}, &running->control);
+    }
   } catch (const InputError& e) {
     failure = error_json(e.code(), e.what(), json{{"where", e.where()}});
   } catch (const std::exception& e) {
@@ -435,7 +483,11 @@ void Engine::run_job(const JobRecord& job, const std::string& owner) {
           ? error_json("deadline", "the job's deadline (robot.job_deadline_s) passed")
           : "";
   finish(state, error, plans, solutions_of_plans(result.plans, ids, job.id, keys.shape_hash), "",
-         outcome_json(result).dump());
+         [&] {
+           json o = outcome_json(result);
+           if (advice) o["advice"] = advice_json(*advice, spec.advise);
+           return o.dump();
+         }());
 }
 
 void Engine::monitor_loop() {

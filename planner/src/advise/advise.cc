@@ -198,7 +198,7 @@ std::string impossible_reason(const Advice& a, int max_m) {
     const char* words;
   };
   const Named names[] = {
-      {Failure::path, "a part below another's path for every order (4.1)"},
+      {Failure::path, "the path is blocked for every order (4.1)"},
       {Failure::support, "support fails for every order (4.2)"},
       {Failure::finger_clearance, "finger clearance fails for every order (4.3)"},
       {Failure::gripper_clearance, "gripper clearance fails for every order (4.4)"},

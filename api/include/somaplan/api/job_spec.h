@@ -19,9 +19,12 @@ namespace somaplan::api {
 struct JobSpec {
   Shape shape;  // as submitted (sorted cells, the caller's frame)
   PartSet parts;
-  Layout layout;
+  Layout layout;  // with advise: the default layout, the advice's starting point
   RobotSettings robot;
   PlanOptions options;
+  // "layout": "advise" (docs/api.md): the engine asks for presentation advice (advise.h) and
+  // plans with the advised layout.
+  bool advise = false;
 };
 
 // Form: {"shape": {"name", "cells"}, "parts": [...], "layout": [...], "robot": {...},
