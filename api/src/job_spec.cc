@@ -2,11 +2,11 @@
 
 #include <algorithm>
 
-#include "somaplan/api/sha256.h"
-#include "somaplan/assemble/plan_transform.h"
 #include "somaplan/core/errors.h"
 #include "somaplan/input/io.h"
 #include "somaplan/plan/plan_json.h"
+#include "somaplan/assemble/plan_transform.h"
+#include "somaplan/api/sha256.h"
 
 namespace somaplan::api {
 namespace {

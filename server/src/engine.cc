@@ -8,12 +8,12 @@
 #include <random>
 
 #include "somaplan/advise/advise.h"
-#include "somaplan/api/sha256.h"
-#include "somaplan/assemble/plan_transform.h"
 #include "somaplan/check/check.h"
 #include "somaplan/core/errors.h"
 #include "somaplan/input/io.h"
 #include "somaplan/plan/plan_json.h"
+#include "somaplan/assemble/plan_transform.h"
+#include "somaplan/api/sha256.h"
 
 namespace somaplan::server {
 

@@ -406,7 +406,8 @@ Plan plan_from_json(const json& j) {
   const json& target = member(j, root, "target");
   expect_object(target, "target", {"name", "cells"});
   // The name is optional, as shape_to_json (io.h) leaves an empty one out.
-  if (target.contains("name")) plan.target.name = string_value(target.at("name"), "target.name");
+  if (target.contains("name"))
+    plan.target.name = string_value(target.at("name"), "target.name");
   plan.target.cells = cells_from_json(member(target, "target", "cells"), "target.cells");
 
   const json& parts = member(j, root, "parts");
