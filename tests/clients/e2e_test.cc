@@ -50,8 +50,10 @@ const std::string& cube_module_path() {
   static std::string path;
   std::call_once(once, [] {
     const std::string plan = scratch("cube.plan.json");
-    Result p = run({bin("somaplan"), "plan", "--shape", "cube", "--first", "--json"},
-                   scratch("plan"), 60s);
+    // The best plan, not --first: the first plan found puts its last part down displaced where
+    // it is not stable, and EXECUTE, which now runs the program as motion, sees it fall (an open
+    // finding of issue 11 for the planner).
+    Result p = run({bin("somaplan"), "plan", "--shape", "cube", "--json"}, scratch("plan"), 60s);
     ASSERT_EQ(p.status, 0) << p.err;
     std::ofstream(plan) << p.out;
     path = scratch("cube.v2");
