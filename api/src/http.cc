@@ -51,14 +51,65 @@ bool parse_query(const std::string& query, std::map<std::string, std::string>& o
   return true;
 }
 
+namespace {
+
+const char* reason_phrase(int status) {
+  switch (status) {
+    case 400:
+      return "Bad Request";
+    case 401:
+      return "Unauthorized";
+    case 404:
+      return "Not Found";
+    case 405:
+      return "Method Not Allowed";
+    case 408:
+      return "Request Timeout";
+    case 409:
+      return "Conflict";
+    case 413:
+      return "Content Too Large";
+    case 415:
+      return "Unsupported Media Type";
+    case 421:
+      return "Misdirected Request";
+    case 422:
+      return "Unprocessable Content";
+    case 429:
+      return "Too Many Requests";
+    case 431:
+      return "Request Header Fields Too Large";
+    case 500:
+      return "Internal Server Error";
+    case 501:
+      return "Not Implemented";
+    case 503:
+      return "Service Unavailable";
+    default:
+      return "Error";
+  }
+}
+
+}  // namespace
+
 Response error_response(int status, const std::string& code, const std::string& message,
                         const nlohmann::json& details) {
   Response r;
   r.status = status;
+  r.content_type = "application/problem+json";
+  // RFC 9457: type about:blank with the status's phrase as title (the code says which problem);
+  // code, where and details are extension members. "error" repeats them in the shape this API
+  // used before problem+json, for the clients that read it (deprecated; docs/api.md).
+  nlohmann::json body = {{"type", "about:blank"},
+                         {"title", reason_phrase(status)},
+                         {"status", status},
+                         {"detail", message},
+                         {"code", code},
+                         {"details", details},
+                         {"error", {{"code", code}, {"message", message}, {"details", details}}}};
+  if (details.is_object() && details.contains("where")) body["where"] = details["where"];
   // Messages may quote the client's bytes: invalid UTF-8 is replaced, never thrown over.
-  r.body =
-      nlohmann::json{{"error", {{"code", code}, {"message", message}, {"details", details}}}}.dump(
-          -1, ' ', false, nlohmann::json::error_handler_t::replace);
+  r.body = body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return r;
 }
 

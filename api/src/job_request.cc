@@ -2,6 +2,8 @@
 
 #include <set>
 
+#include "somaplan/api/ranges.h"
+
 #include "somaplan/core/errors.h"
 #include "somaplan/input/io.h"
 #include "somaplan/input/library.h"
@@ -42,28 +44,36 @@ void expect_only(const json& j, const std::string& where, const std::set<std::st
       fail("unknown_key", where.empty() ? key : where + "." + key, "unknown key \"" + key + "\"");
 }
 
-double positive_number(const json& j, const std::string& where, double max) {
-  if (!j.is_number())
-    fail("wrong_type", where, std::string("expected a number, got ") + j.type_name());
-  const double v = j.get<double>();
-  if (!(v > 0) || v > max)
-    fail("out_of_range", where,
-         "must be > 0 and at most " + std::to_string(static_cast<long>(max)));
-  return v;
+// The value at where, checked against field's range (ranges.h).
+const json& ranged(const json& j, const std::string& field, const std::string& where) {
+  check_range(j, *find_range(field), where);
+  return j;
 }
 
-int64_t integer_in(const json& j, const std::string& where, int64_t lo, int64_t hi) {
-  if (!j.is_number_integer())
-    fail("wrong_type", where, std::string("expected an integer, got ") + j.type_name());
-  // nlohmann stores every non-negative integer as unsigned (and those beyond int64 only so):
-  // compare each kind in its own type.
-  const bool in_range = j.is_number_unsigned() ? j.get<uint64_t>() <= uint64_t(hi) &&
-                                                     (lo <= 0 || j.get<uint64_t>() >= uint64_t(lo))
-                                               : j.get<int64_t>() >= lo && j.get<int64_t>() <= hi;
-  if (!in_range)
-    fail("out_of_range", where,
-         "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
-  return j.get<int64_t>();
+// Before the planner's reader sees them: each robot setting and each presented cell
+// coordinate within its physical range (ranges.h), refused by name otherwise.
+void check_robot_ranges(const json& robot) {
+  if (!robot.is_object()) return;  // robot_from_json names the wrong type
+  for (const auto& [key, value] : robot.items())
+    if (const FieldRange* r = find_range("robot." + key)) check_range(value, *r, "robot." + key);
+}
+
+void check_layout_ranges(const json& layout) {
+  if (!layout.is_array()) return;  // layout_from_json names the wrong type
+  const FieldRange& r = *find_range("layout[].cells[][]");
+  for (size_t i = 0; i < layout.size(); ++i) {
+    if (!layout[i].is_object() || !layout[i].contains("cells") || !layout[i]["cells"].is_array())
+      continue;
+    const json& cells = layout[i]["cells"];
+    for (size_t c = 0; c < cells.size(); ++c) {
+      if (!cells[c].is_array()) continue;
+      for (size_t k = 0; k < cells[c].size(); ++k)
+        if (cells[c][k].is_number())
+          check_range(cells[c][k], r,
+                      "layout[" + std::to_string(i) + "].cells[" + std::to_string(c) + "][" +
+                          std::to_string(k) + "]");
+    }
+  }
 }
 
 void apply_options(const json& o, api::JobSpec& spec) {
@@ -71,20 +81,46 @@ void apply_options(const json& o, api::JobSpec& spec) {
     fail("wrong_type", "options", std::string("expected an object, got ") + o.type_name());
   expect_only(o, "options",
               {"best_k", "solution_budget_s", "deadline_s", "boredom", "max_solutions"});
-  if (o.contains("best_k"))
-    spec.options.best_k = static_cast<int>(integer_in(o["best_k"], "options.best_k", 1, kMaxBestK));
+  for (const char* key : {"best_k", "solution_budget_s", "deadline_s", "max_solutions"}) {
+    const std::string field = std::string("options.") + key;
+    if (o.contains(key)) ranged(o[key], field, field);
+  }
+  if (o.contains("best_k")) spec.options.best_k = static_cast<int>(o["best_k"].get<double>());
   if (o.contains("solution_budget_s"))
-    spec.robot.solution_budget_s =
-        positive_number(o["solution_budget_s"], "options.solution_budget_s", 3600);
-  if (o.contains("deadline_s"))
-    spec.robot.job_deadline_s = positive_number(o["deadline_s"], "options.deadline_s", 86400);
+    spec.robot.solution_budget_s = o["solution_budget_s"].get<double>();
+  if (o.contains("deadline_s")) spec.robot.job_deadline_s = o["deadline_s"].get<double>();
   if (o.contains("boredom")) {
     if (!o["boredom"].is_boolean()) fail("wrong_type", "options.boredom", "expected true or false");
     spec.options.boredom = o["boredom"].get<bool>();
   }
   if (o.contains("max_solutions"))
-    spec.options.max_solutions = static_cast<uint64_t>(
-        integer_in(o["max_solutions"], "options.max_solutions", 0, int64_t(1) << 40));
+    spec.options.max_solutions = static_cast<uint64_t>(o["max_solutions"].get<double>());
+}
+
+// A target whose cells fall apart into pieces is refused (docs/api.md): parts enter one at a
+// time onto one assemblage standing on the table (RULES.md 1, 4), and plan coordinates are
+// offsets from one centre cell, so separate figures are separate jobs. Without this check such
+// a shape ended no_plan with empty failures, saying nothing.
+void check_connected(const Cells& cells) {
+  if (cells.empty()) return;
+  const std::set<Cell> all(cells.begin(), cells.end());
+  std::set<Cell> reached = {cells[0]};
+  std::vector<Cell> frontier = {cells[0]};
+  static constexpr Cell kSteps[] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                    {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+  while (!frontier.empty()) {
+    const Cell c = frontier.back();
+    frontier.pop_back();
+    for (Cell step : kSteps)
+      if (all.count(c + step) && reached.insert(c + step).second) frontier.push_back(c + step);
+  }
+  for (const Cell& c : cells)
+    if (!reached.count(c))
+      fail("not_connected", "shape.cells",
+           "the shape is not face-connected: cell " + to_string(c) + " is not joined to " +
+               to_string(cells[0]) + " (" + std::to_string(cells.size() - reached.size()) + " of " +
+               std::to_string(cells.size()) +
+               " cells are apart); submit each piece as its own job");
 }
 
 }  // namespace
@@ -175,10 +211,15 @@ api::JobSpec parse_job_request(std::string_view body) {
     spec.parts = p ? p->parts : soma_parts();
   }
 
-  if (j.contains("robot")) spec.robot = robot_from_json(j["robot"], "robot");
+  if (j.contains("robot")) {
+    check_robot_ranges(j["robot"]);
+    spec.robot = robot_from_json(j["robot"], "robot");
+  }
   if (j.contains("options")) apply_options(j["options"], spec);
 
   validate(spec.shape, spec.parts, kDefaultMaxCells);
+  check_connected(spec.shape.cells);
+  if (j.contains("layout")) check_layout_ranges(j["layout"]);
   spec.layout =
       j.contains("layout") ? layout_from_json(j["layout"], "layout") : default_layout(spec.parts);
   validate_layout(spec.layout, spec.parts);

@@ -4,24 +4,36 @@ namespace somaplan::api {
 namespace {
 
 constexpr RouteInfo kRoutes[] = {
-    {"POST", "/v1/jobs", RouteId::post_job, false},
-    {"GET", "/v1/jobs", RouteId::list_jobs, false},
-    {"GET", "/v1/jobs/{id}", RouteId::get_job, false},
-    {"DELETE", "/v1/jobs/{id}", RouteId::delete_job, false},
-    {"GET", "/v1/shapes/{hash}/plans", RouteId::shape_plans, false},
-    {"GET", "/v1/shapes/{hash}/solutions", RouteId::shape_solutions, false},
-    {"GET", "/v1/plans/{id}", RouteId::get_plan, false},
-    {"GET", "/v1/plans/{id}/val2", RouteId::get_val2, false},
-    {"GET", "/v1/stats", RouteId::get_stats, false},
-    {"GET", "/healthz", RouteId::healthz, true},
-    {"GET", "/readyz", RouteId::readyz, true},
-    {"GET", "/metrics", RouteId::metrics, true},
+    {"POST", "/v1/jobs", RouteId::post_job, false, ""},
+    {"GET", "/v1/jobs", RouteId::list_jobs, false, "state,limit,cursor"},
+    {"GET", "/v1/jobs/{id}", RouteId::get_job, false, "wait"},
+    {"DELETE", "/v1/jobs/{id}", RouteId::delete_job, false, ""},
+    {"GET", "/v1/shapes/{hash}/plans", RouteId::shape_plans, false, "limit,cursor"},
+    {"GET", "/v1/shapes/{hash}/solutions", RouteId::shape_solutions, false, "limit,cursor"},
+    {"GET", "/v1/plans/{id}", RouteId::get_plan, false, ""},
+    {"GET", "/v1/plans/{id}/val2", RouteId::get_val2, false, "format"},
+    {"GET", "/v1/stats", RouteId::get_stats, false, ""},
+    {"GET", "/v1/openapi.json", RouteId::openapi, false, ""},
+    {"GET", "/healthz", RouteId::healthz, true, ""},
+    {"GET", "/readyz", RouteId::readyz, true, ""},
+    {"GET", "/metrics", RouteId::metrics, true, ""},
 };
 
 }  // namespace
 
 std::span<const RouteInfo> routes() {
   return kRoutes;
+}
+
+std::vector<std::string> unknown_query_parameters(const RouteInfo& route,
+                                                  const std::map<std::string, std::string>& q) {
+  const std::string known = std::string(",") + (route.query ? route.query : "") + ",";
+  std::vector<std::string> out;
+  for (const auto& [name, value] : q)  // a map: sorted
+    if (name.empty() || name.find(',') != std::string::npos ||
+        known.find("," + name + ",") == std::string::npos)
+      out.push_back(name);
+  return out;
 }
 
 std::vector<std::string> split_path(const std::string& path) {

@@ -26,7 +26,59 @@ json time_or_null(double t) {
   return t > 0 ? json(iso_time(t)) : json(nullptr);
 }
 
+uint64_t count_of(const json& o, const char* key) {
+  return o.is_object() && o.contains(key) && o[key].is_number_unsigned() ? o[key].get<uint64_t>()
+                                                                         : 0;
+}
+
 }  // namespace
+
+std::string no_plan_reason(const json& outcome) {
+  if (!outcome.is_object()) return "";
+  const uint64_t examined = count_of(outcome, "solutions_examined");
+  const uint64_t unreachable = count_of(outcome, "placements_unreachable");
+  if (examined == 0) {
+    if (unreachable > 0)
+      return "every solution needs an orientation no regrasp reaches: " +
+             std::to_string(unreachable) +
+             " placements were dropped before solving, and no solution is left without them";
+    return "no solution exists: the parts cannot fill the shape";
+  }
+  // The planner's failure counters (one per refuted solution), grouped by the stage that
+  // refuted them, in the order the stages run.
+  struct Group {
+    std::vector<const char*> counters;
+    const char* words;  // after "for every solution, " or "for N solutions, "
+  };
+  static const Group kGroups[] = {
+      {{"path", "support", "finger_clearance", "gripper_clearance"},
+       "support/finger/gripper clearance fails for every order"},
+      {{"regrasp_impossible"}, "a part needs an orientation no regrasp reaches"},
+      {{"pad_cycle"}, "parts interlock along an axis, so no pads can space them"},
+      {{"bored"}, "boredom gave up before an order was found"},
+      {{"none"}, "the plan found was refused (plan check or wrist range)"},
+  };
+  const json failures = outcome.contains("failures") ? outcome["failures"] : json::object();
+  std::string out = "of " + std::to_string(examined) + " solutions examined: ";
+  bool first = true;
+  for (const Group& g : kGroups) {
+    uint64_t n = 0;
+    std::string counts;
+    for (const char* c : g.counters)
+      if (const uint64_t k = count_of(failures, c)) {
+        n += k;
+        counts += (counts.empty() ? "" : ", ") + std::string(c) + " " + std::to_string(k);
+      }
+    if (!n) continue;
+    out += (first ? "" : "; ") +
+           (n == examined ? std::string("for every solution, ")
+                          : "for " + std::to_string(n) + " solutions, ") +
+           g.words + " (" + counts + ")";
+    first = false;
+  }
+  if (first) out += "none was refuted by a rule (the search stopped)";
+  return out;
+}
 
 Response json_response(int status, const json& body) {
   Response r;
@@ -48,6 +100,10 @@ json job_view(const storage::JobRecord& j, const std::vector<storage::PlanRecord
       {"planning_s", started > 0 ? end - started : 0.0},
       {"total_s", end - j.created_at},
   };
+  json outcome = j.outcome_json.empty() ? json(nullptr) : json::parse(j.outcome_json);
+  // A job that ended without a plan says why in words as well as counters.
+  if (outcome.is_object() && j.plans_found == 0 && storage::is_terminal_state(j.state))
+    outcome["reason"] = no_plan_reason(outcome);
   json v = {
       {"id", j.id},
       {"state", j.state},
@@ -58,7 +114,7 @@ json job_view(const storage::JobRecord& j, const std::vector<storage::PlanRecord
       {"progress", {{"solutions_examined", j.solutions_examined}, {"plans_found", j.plans_found}}},
       {"timings", timings},
       {"error", j.error_json.empty() ? json(nullptr) : json::parse(j.error_json)},
-      {"outcome", j.outcome_json.empty() ? json(nullptr) : json::parse(j.outcome_json)},
+      {"outcome", outcome},
       {"source_job", j.source_job.empty() ? json(nullptr) : json(j.source_job)},
       {"links", {{"self", "/v1/jobs/" + j.id}, {"plans", "/v1/shapes/" + j.shape_hash + "/plans"}}},
   };

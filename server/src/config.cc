@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 
+#include <boost/asio/ip/address.hpp>
 #include <nlohmann/json.hpp>
 
 namespace somaplan::server {
@@ -88,8 +89,14 @@ const std::vector<Setting>& settings() {
        [](DaemonConfig& c, const std::string& v) { c.api.token = v; }},
       {"auth-reads", "reads need the token too (default false)",
        [](DaemonConfig& c, const std::string& v) { c.api.auth_reads = to_bool(v); }, true},
-      {"cors-origin", "Access-Control-Allow-Origin (default *)",
+      {"cors-origin",
+       "origins (comma-separated, or *) whose pages may read answers (default none: same-origin)",
        [](DaemonConfig& c, const std::string& v) { c.api.cors_origin = v; }},
+      {"allowed-hosts",
+       "Host names accepted besides IP addresses and localhost, comma-separated (default none)",
+       [](DaemonConfig& c, const std::string& v) { c.listener.allowed_hosts = v; }},
+      {"insecure", "allow binding a non-loopback address without --token (default false)",
+       [](DaemonConfig& c, const std::string& v) { c.insecure = to_bool(v); }, true},
       {"dashboard-dir", "static files for / (default <exe dir>/../dashboard)",
        [](DaemonConfig& c, const std::string& v) { c.api.dashboard_dir = v; }},
       {"port-file", "write the bound port to this file once listening",
@@ -223,6 +230,14 @@ DaemonConfig load_config(int argc, const char* const* argv, const std::vector<st
       apply(c, s, it->second, "environment " + it->first);
   for (const auto& [name, value] : flags) apply(c, *find_setting(name), value, "flag --" + name);
   if (c.db.empty()) c.db = (std::filesystem::path(c.data_dir) / "somaplan.db").string();
+  // Anyone who can reach a non-loopback address could submit and cancel jobs: not without a
+  // token unless the operator says so.
+  boost::system::error_code ec;
+  const auto address = boost::asio::ip::make_address(c.listener.bind, ec);
+  if (!ec && !address.is_loopback() && c.api.token.empty() && !c.insecure)
+    throw ConfigError("--bind " + c.listener.bind +
+                      " is reachable from other machines: give --token (or SOMAPLAN_TOKEN), or "
+                      "--insecure to run without one");
   return c;
 }
 

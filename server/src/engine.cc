@@ -429,7 +429,9 @@ void Engine::run_job(const JobRecord& job, const std::string& owner) {
     ids.push_back(p.id);
     plans.push_back(std::move(p));
   }
-  if (state != storage::kSucceeded && !plans.empty()) state = storage::kSucceeded;
+  // The state says how the run ended, whatever it found (docs/api.md "Job states"): a job
+  // stopped by its deadline is bored and a cancelled one cancelled, each keeping and listing
+  // the plans found before it stopped.
   const std::string error =
       running->timed_out && plans.empty()
           ? error_json("deadline", "the job's deadline (robot.job_deadline_s) passed")

@@ -42,6 +42,49 @@ api::Request to_request(const http::request<http::string_body>& msg, const std::
   return req;
 }
 
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace
+
+bool host_allowed(const std::string& host_header, const std::string& allowed_hosts) {
+  std::string host = lower(host_header);
+  if (host.empty()) return true;
+  if (host.front() == '[') {  // [v6]:port
+    const size_t close = host.find(']');
+    if (close == std::string::npos) return false;
+    beast::error_code ec;
+    asio::ip::make_address_v6(host.substr(1, close - 1), ec);
+    return !ec;
+  }
+  if (const size_t colon = host.rfind(':'); colon != std::string::npos) host.resize(colon);
+  if (host.empty()) return false;
+  beast::error_code ec;
+  asio::ip::make_address_v4(host, ec);
+  if (!ec) return true;
+  if (host.back() == '.') host.pop_back();  // "localhost." is localhost
+  const std::string local = ".localhost";
+  if (host == "localhost" || (host.size() > local.size() &&
+                              host.compare(host.size() - local.size(), local.size(), local) == 0))
+    return true;
+  size_t start = 0;
+  const std::string names = lower(allowed_hosts);
+  while (start <= names.size()) {
+    size_t comma = names.find(',', start);
+    if (comma == std::string::npos) comma = names.size();
+    std::string item = names.substr(start, comma - start);
+    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
+    while (!item.empty() && item.back() == ' ') item.pop_back();
+    if (!item.empty() && item == host) return true;
+    start = comma + 1;
+  }
+  return false;
+}
+
+namespace {
+
 // One connection: read a request, answer, repeat while kept alive.
 class Session : public std::enable_shared_from_this<Session> {
  public:
@@ -92,9 +135,20 @@ class Session : public std::enable_shared_from_this<Session> {
     if (ec) return reply_error(400, "bad_request", "malformed HTTP request: " + ec.message());
 
     const auto& msg = parser_->get();
+    if (!host_allowed(std::string(msg[http::field::host]), config_.allowed_hosts))
+      return reply_error(421, "misdirected_request",
+                         "Host \"" + std::string(msg[http::field::host]) +
+                             "\" is not a name of this daemon (an IP address, localhost, or "
+                             "--allowed-hosts)");
     const api::Request req = to_request(msg, remote_);
     const auto t0 = std::chrono::steady_clock::now();
     api::Response resp = api_.handle(req);
+    if (resp.poll) {
+      stream_.expires_never();  // the poll's own deadline bounds the wait
+      poll_until_ = std::chrono::steady_clock::now() + seconds(resp.poll_for_s);
+      poll_ = std::move(resp.poll);
+      return wait_poll(msg.keep_alive(), msg.version(), msg.method() == http::verb::head);
+    }
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     spdlog::debug("{} {} {} -> {} ({:.2f} ms)", remote_, req.method, std::string(msg.target()),
@@ -102,10 +156,21 @@ class Session : public std::enable_shared_from_this<Session> {
     write(std::move(resp), msg.keep_alive(), msg.version(), msg.method() == http::verb::head);
   }
 
+  void wait_poll(bool keep_alive, unsigned version, bool head) {
+    timer_.expires_after(std::chrono::milliseconds(100));
+    timer_.async_wait([self = shared_from_this(), keep_alive, version, head](beast::error_code ec) {
+      if (ec) return self->close();
+      const bool last = std::chrono::steady_clock::now() >= self->poll_until_;
+      api::Response out;
+      if (!self->poll_(last, out)) return self->wait_poll(keep_alive, version, head);
+      self->poll_ = nullptr;
+      self->write(std::move(out), keep_alive, version, head);
+    });
+  }
+
   void reply_error(int status, const std::string& code, const std::string& message) {
     api_.count_response(status);
     api::Response r = api::error_response(status, code, message);
-    r.headers.emplace_back("Access-Control-Allow-Origin", api_.config().cors_origin);
     spdlog::info("{}: {} {}", remote_, status, message);
     write(std::move(r), false, 11, false);
   }
@@ -165,6 +230,9 @@ class Session : public std::enable_shared_from_this<Session> {
   std::string remote_;
   std::vector<char> drain_;
   size_t drained_ = 0;
+  asio::steady_timer timer_{stream_.get_executor()};  // a long poll's next look
+  std::function<bool(bool, api::Response&)> poll_;
+  std::chrono::steady_clock::time_point poll_until_;
 };
 
 }  // namespace

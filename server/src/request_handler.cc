@@ -9,6 +9,7 @@
 
 #include "somaplan/api/error.h"
 #include "somaplan/api/job_request.h"
+#include "somaplan/api/openapi_text.h"
 #include "somaplan/api/query.h"
 #include "somaplan/api/sha256.h"
 #include "somaplan/api/static_files.h"
@@ -49,6 +50,54 @@ double percentile(std::vector<double> v, double q) {
   return v[std::clamp<size_t>(rank, 1, v.size()) - 1];
 }
 
+// "sha-256=:<base64>:" (RFC 9530) of body.
+std::string content_digest(const std::string& body) {
+  const std::string hex = api::sha256_hex(body);
+  std::string bytes;
+  for (size_t i = 0; i + 1 < hex.size(); i += 2)
+    bytes.push_back(static_cast<char>(std::stoi(hex.substr(i, 2), nullptr, 16)));
+  static const char* b64 = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    uint32_t v = uint32_t(uint8_t(bytes[i])) << 16;
+    if (i + 1 < bytes.size()) v |= uint32_t(uint8_t(bytes[i + 1])) << 8;
+    if (i + 2 < bytes.size()) v |= uint32_t(uint8_t(bytes[i + 2]));
+    out += b64[(v >> 18) & 63];
+    out += b64[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? b64[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? b64[v & 63] : '=';
+  }
+  return "sha-256=:" + out + ":";
+}
+
+// Plans and their programs never change once stored: a strong ETag (the body's SHA-256),
+// Cache-Control immutable, Content-Digest; If-None-Match naming the ETag (or *) gets 304.
+Response immutable(Response r, const Request& req) {
+  const std::string etag = "\"" + api::sha256_hex(r.body) + "\"";
+  r.headers.emplace_back("ETag", etag);
+  r.headers.emplace_back("Cache-Control", "public, max-age=31536000, immutable");
+  const std::string inm = req.header("if-none-match");
+  bool match = false;
+  for (size_t start = 0; start <= inm.size();) {
+    size_t comma = inm.find(',', start);
+    if (comma == std::string::npos) comma = inm.size();
+    std::string tag = inm.substr(start, comma - start);
+    while (!tag.empty() && tag.front() == ' ') tag.erase(tag.begin());
+    while (!tag.empty() && tag.back() == ' ') tag.pop_back();
+    if (tag.rfind("W/", 0) == 0) tag = tag.substr(2);  // weak comparison (RFC 9110 13.1.2)
+    if (tag == "*" || tag == etag) match = true;
+    start = comma + 1;
+  }
+  if (match) {
+    r.status = 304;
+    r.body.clear();
+    r.content_type.clear();
+    return r;
+  }
+  r.headers.emplace_back("Content-Digest", content_digest(r.body));
+  return r;
+}
+
 // ---- handlers --------------------------------------------------------------------------------
 
 struct Ctx {
@@ -73,7 +122,23 @@ Response post_job(Ctx& c, const Request& req, const Params&) {
   if (idem.size() > 200)
     throw ApiError(400, "bad_idempotency_key", "Idempotency-Key is longer than 200 characters");
 
-  const api::JobSpec spec = parse_job_request(req.body);
+  api::JobSpec spec;
+  try {
+    spec = parse_job_request(req.body);
+  } catch (const InputError&) {
+    // A key answered with an error is recorded too (with the hash of the body as sent): the same
+    // body again gets the same 400, another body 409, never a job under a used key.
+    if (!idem.empty()) {
+      const std::string raw_hash = api::sha256_hex(req.body);
+      const auto seen = c.engine.store().idempotency(idem);
+      if (seen && seen->body_hash != raw_hash)
+        throw ApiError(409, "idempotency_conflict",
+                       "this Idempotency-Key was used with a different request",
+                       {{"job_id", seen->job_id.empty() ? json(nullptr) : json(seen->job_id)}});
+      if (!seen) c.engine.store().record_idempotent_error(idem, raw_hash, 400, unix_now());
+    }
+    throw;
+  }
   const std::string body_hash = api::sha256_hex(api::spec_to_json(spec).dump());
   const SubmitResult r = c.engine.submit(spec, idem, body_hash);
 
@@ -95,7 +160,7 @@ Response post_job(Ctx& c, const Request& req, const Params&) {
     case SubmitStatus::idempotent_conflict:
       throw ApiError(409, "idempotency_conflict",
                      "this Idempotency-Key was used with a different request",
-                     {{"job_id", r.job.id}});
+                     {{"job_id", r.job.id.empty() ? json(nullptr) : json(r.job.id)}});
     case SubmitStatus::queue_full:
       throw ApiError(429, "queue_full",
                      "the job queue is full (" + std::to_string(c.engine.config().max_queued) +
@@ -141,10 +206,38 @@ JobRecord find_job(Ctx& c, const std::string& id) {
   return *j;
 }
 
-Response get_job(Ctx& c, const Request&, const Params& p) {
+inline constexpr double kMaxWaitS = 60;
+
+// ?wait=S: a long poll. A job not yet finished is answered when its state changes or after S
+// seconds (0..60), whichever is first; the listener polls the store on a timer meanwhile.
+Response get_job(Ctx& c, const Request& req, const Params& p) {
   const JobRecord j = find_job(c, p.at("id"));
-  const auto plans = c.engine.store().plans_of_job(j.id);
-  return json_response(200, job_view(j, &plans, unix_now()));
+  double wait = 0;
+  if (auto it = req.query.find("wait"); it != req.query.end()) {
+    char* end = nullptr;
+    wait = std::strtod(it->second.c_str(), &end);
+    if (it->second.empty() || *end != '\0' || !(wait >= 0) || wait > kMaxWaitS)
+      throw ApiError(400, "bad_query", "wait must be seconds from 0 to 60", {{"where", "wait"}});
+  }
+  Engine* engine = &c.engine;
+  auto view = [engine](const JobRecord& job) {
+    const auto plans = engine->store().plans_of_job(job.id);
+    return json_response(200, job_view(job, &plans, unix_now()));
+  };
+  if (wait <= 0 || storage::is_terminal_state(j.state)) return view(j);
+  Response r;
+  r.poll_for_s = wait;
+  r.poll = [engine, view, id = j.id, state = j.state](bool last, Response& out) {
+    const auto now = engine->store().job(id);
+    if (!now) {
+      out = error_response(404, "job_not_found", "no job with id \"" + id + "\"", {{"id", id}});
+      return true;
+    }
+    if (now->state == state && !last) return false;
+    out = view(*now);
+    return true;
+  };
+  return r;
 }
 
 Response delete_job(Ctx& c, const Request&, const Params& p) {
@@ -210,12 +303,12 @@ storage::PlanRecord find_plan(Ctx& c, const std::string& id) {
   return *plan;
 }
 
-Response get_plan(Ctx& c, const Request&, const Params& p) {
+Response get_plan(Ctx& c, const Request& req, const Params& p) {
   const auto plan = find_plan(c, p.at("id"));
   Response r;
   r.body = plan.plan_json;
   r.headers.emplace_back("X-Somaplan-Job", plan.job_id);
-  return r;
+  return immutable(std::move(r), req);
 }
 
 Response get_val2(Ctx& c, const Request& req, const Params& p) {
@@ -241,7 +334,7 @@ Response get_val2(Ctx& c, const Request& req, const Params& p) {
   r.headers.emplace_back("X-Somaplan-Job", plan.job_id);
   // The controller-side client checks what it streams to the robot against this digest.
   r.headers.emplace_back("X-Content-SHA256", api::sha256_hex(r.body));
-  return r;
+  return immutable(std::move(r), req);
 }
 
 Response get_stats(Ctx& c, const Request&, const Params&) {
@@ -350,6 +443,16 @@ Response get_metrics(Ctx& c, const Request&, const Params&) {
   return r;
 }
 
+Response get_openapi(Ctx&, const Request& req, const Params&) {
+  Response r;
+  r.body = std::string(api::openapi_text());
+  r = immutable(std::move(r), req);
+  // Not immutable: a new daemon version serves a new file (the ETag still saves the transfer).
+  for (auto& [name, value] : r.headers)
+    if (name == "Cache-Control") value = "no-cache";
+  return r;
+}
+
 // ---- routing ---------------------------------------------------------------------------------
 
 using Handler = Response (*)(Ctx&, const Request&, const Params&);
@@ -381,6 +484,8 @@ Handler handler_of(RouteId id) {
       return get_readyz;
     case RouteId::metrics:
       return get_metrics;
+    case RouteId::openapi:
+      return get_openapi;
   }
   return nullptr;
 }
@@ -408,6 +513,22 @@ double RequestHandler::uptime_s() const {
   return unix_now() - started_at_;
 }
 
+std::string RequestHandler::allowed_origin(const std::string& origin) const {
+  if (config_.cors_origin == "*") return "*";
+  if (origin.empty() || config_.cors_origin.empty()) return "";
+  size_t start = 0;
+  while (start <= config_.cors_origin.size()) {
+    size_t comma = config_.cors_origin.find(',', start);
+    if (comma == std::string::npos) comma = config_.cors_origin.size();
+    std::string item = config_.cors_origin.substr(start, comma - start);
+    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
+    while (!item.empty() && item.back() == ' ') item.pop_back();
+    if (!item.empty() && item == origin) return origin;
+    start = comma + 1;
+  }
+  return "";
+}
+
 Response RequestHandler::handle(const Request& req) {
   Response r;
   try {
@@ -420,11 +541,36 @@ Response RequestHandler::handle(const Request& req) {
     spdlog::error("{} {}: internal error: {}", req.method, req.path, e.what());
     r = error_response(500, "internal", "internal error; the daemon log has the details");
   }
-  r.headers.emplace_back("Access-Control-Allow-Origin", config_.cors_origin);
-  r.headers.emplace_back("Access-Control-Expose-Headers", "Location, Retry-After, X-Somaplan-Job");
-  if (config_.cors_origin != "*") r.headers.emplace_back("Vary", "Origin");
-  count_response(r.status);
+  const std::string origin = req.header("origin");
+  if (r.poll) {
+    // A long poll: the answer the listener sends later gets the same headers and is counted.
+    auto inner = std::move(r.poll);
+    r.poll = [this, inner = std::move(inner), origin](bool last, Response& out) {
+      try {
+        if (!inner(last, out)) return false;
+      } catch (const std::exception& e) {
+        spdlog::error("long poll: internal error: {}", e.what());
+        out = error_response(500, "internal", "internal error; the daemon log has the details");
+      }
+      finish(out, origin);
+      return true;
+    };
+    return r;
+  }
+  finish(r, origin);
   return r;
+}
+
+void RequestHandler::finish(Response& r, const std::string& origin) {
+  if (const std::string allow = allowed_origin(origin); !allow.empty()) {
+    r.headers.emplace_back("Access-Control-Allow-Origin", allow);
+    r.headers.emplace_back("Access-Control-Expose-Headers",
+                           "Location, Retry-After, X-Somaplan-Job, X-Content-SHA256, "
+                           "Content-Digest, ETag");
+  }
+  if (!config_.cors_origin.empty() && config_.cors_origin != "*")
+    r.headers.emplace_back("Vary", "Origin");
+  count_response(r.status);
 }
 
 Response RequestHandler::dispatch(const Request& req) {
@@ -485,6 +631,16 @@ Response RequestHandler::dispatch(const Request& req) {
         !constant_time_equal(auth.substr(prefix.size()), config_.token))
       throw ApiError(401, "unauthorized", "this request needs Authorization: Bearer <token>",
                      json::object(), {{"WWW-Authenticate", "Bearer realm=\"somaplan\""}});
+  }
+  if (const auto unknown = unknown_query_parameters(*found, req.query); !unknown.empty()) {
+    std::string names;
+    for (const auto& n : unknown) names += (names.empty() ? "\"" : ", \"") + n + "\"";
+    const std::string known = found->query ? found->query : "";
+    throw ApiError(400, "unknown_query_parameter",
+                   "unknown query parameter " + names + " for " + found->method + " " +
+                       found->pattern +
+                       (known.empty() ? " (it takes none)" : " (it takes " + known + ")"),
+                   {{"where", unknown.front()}, {"unknown", unknown}});
   }
   return handler_of(found->id)(ctx, req, params);
 }

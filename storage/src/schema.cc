@@ -63,6 +63,21 @@ CREATE TABLE solutions (
     R"sql(
 ALTER TABLE jobs ADD COLUMN outcome_json TEXT NOT NULL DEFAULT '';
 )sql",
+    // issue 12 item 15: every answer to a request with an Idempotency-Key records the key, also
+    // when it was an existing or cached job or an error (job_id ''), so that reusing the key
+    // with another body is a conflict. Keys recorded on jobs so far are carried over.
+    R"sql(
+CREATE TABLE idempotency_keys (
+  key TEXT PRIMARY KEY,
+  body_hash TEXT NOT NULL,
+  job_id TEXT NOT NULL DEFAULT '',
+  answer TEXT NOT NULL,
+  created_at REAL NOT NULL
+);
+INSERT OR IGNORE INTO idempotency_keys (key, body_hash, job_id, answer, created_at)
+  SELECT idem_key, COALESCE(idem_body, ''), id, 'created', created_at FROM jobs
+  WHERE idem_key IS NOT NULL;
+)sql",
 };
 
 void exec(sqlite3* db, const char* sql) {

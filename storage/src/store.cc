@@ -274,15 +274,25 @@ SubmitOutcome Store::submit(JobRecord job, int max_queued, const std::vector<Pla
   WriteTxn txn(db);
   SubmitOutcome out;
   if (!job.idem_key.empty()) {
-    Stmt s(db, sql("SELECT ", kJobColumns, " FROM jobs WHERE idem_key = ?").c_str());
+    Stmt s(db, "SELECT body_hash, job_id FROM idempotency_keys WHERE key = ?");
     s.bind(job.idem_key);
     if (s.step()) {
-      out.job = read_job(s);
-      out.kind = out.job.idem_body == job.idem_body ? SubmitKind::idempotent_replay
-                                                    : SubmitKind::idempotent_conflict;
+      const std::string body = s.text(0), id = s.text(1);
+      if (!id.empty()) out.job = job_where_id(db, id).value_or(JobRecord{});
+      out.kind = body == job.idem_body && !out.job.id.empty() ? SubmitKind::idempotent_replay
+                                                              : SubmitKind::idempotent_conflict;
       return out;
     }
   }
+  // Records the key with the job it is answered by (created or existing), in this transaction.
+  auto record_key = [&](const std::string& job_id, const char* answer) {
+    if (job.idem_key.empty()) return;
+    Stmt s(db,
+           "INSERT OR IGNORE INTO idempotency_keys (key, body_hash, job_id, answer, created_at) "
+           "VALUES (?, ?, ?, ?, ?)");
+    s.bind(job.idem_key).bind(job.idem_body).bind(job_id).bind(answer).bind(job.created_at);
+    s.run();
+  };
   {
     Stmt s(db, sql("SELECT ", kJobColumns,
                    " FROM jobs WHERE exact_key = ? AND state NOT IN ('failed', 'cancelled') "
@@ -292,8 +302,12 @@ SubmitOutcome Store::submit(JobRecord job, int max_queued, const std::vector<Pla
     if (s.step()) {
       out.job = read_job(s);
       out.kind = SubmitKind::existing;
-      return out;
     }
+  }
+  if (out.kind == SubmitKind::existing) {
+    record_key(out.job.id, "existing");
+    txn.commit();
+    return out;
   }
   if (job.state == kQueued && max_queued > 0) {
     Stmt s(db, "SELECT COUNT(*) FROM jobs WHERE state = 'queued'");
@@ -317,10 +331,24 @@ SubmitOutcome Store::submit(JobRecord job, int max_queued, const std::vector<Pla
   }
   insert_plans(db, plans);
   insert_solutions(db, solutions);
+  record_key(job.id, job.state == kSucceeded ? "cached" : "created");
   out.job = *job_where_id(db, job.id);
   txn.commit();
   out.kind = SubmitKind::created;
   return out;
+}
+
+void Store::record_idempotent_error(const std::string& idem_key, const std::string& body_hash,
+                                    int status, double now) {
+  std::lock_guard<std::mutex> lock(impl_->write_mutex);
+  sqlite3* db = impl_->writer;
+  WriteTxn txn(db);
+  Stmt s(db,
+         "INSERT OR IGNORE INTO idempotency_keys (key, body_hash, job_id, answer, created_at) "
+         "VALUES (?, ?, '', ?, ?)");
+  s.bind(idem_key).bind(body_hash).bind("error " + std::to_string(status)).bind(now);
+  s.run();
+  txn.commit();
 }
 
 std::optional<JobRecord> Store::lease_next(const std::string& owner, double now,
@@ -497,6 +525,15 @@ bool Store::cancel_requested(const std::string& id) const {
   Stmt s(r.db(), "SELECT cancel_requested FROM jobs WHERE id = ?");
   s.bind(id);
   return s.step() && s.integer(0) != 0;
+}
+
+std::optional<IdempotencyRecord> Store::idempotency(const std::string& idem_key) const {
+  Impl::Reader r(*impl_);
+  Stmt s(r.db(),
+         "SELECT key, body_hash, job_id, answer, created_at FROM idempotency_keys WHERE key = ?");
+  s.bind(idem_key);
+  if (!s.step()) return std::nullopt;
+  return IdempotencyRecord{s.text(0), s.text(1), s.text(2), s.text(3), s.real(4)};
 }
 
 std::optional<PlanRecord> Store::plan(const std::string& id) const {

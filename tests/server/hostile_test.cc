@@ -11,7 +11,7 @@ namespace somaplan::test {
 namespace {
 
 std::string post_raw(const std::string& body, const std::string& type = "application/json") {
-  return "POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: " + type +
+  return "POST /v1/jobs HTTP/1.1\r\nHost: localhost\r\nContent-Type: " + type +
          "\r\nContent-Length: " + std::to_string(body.size()) + "\r\nConnection: close\r\n\r\n" +
          body;
 }
@@ -73,46 +73,46 @@ TEST(Hostile, ProtocolAbuseIsAnsweredNotDropped) {
             400);
   // Declared too large: refused from the headers, before the body is read.
   EXPECT_EQ(raw_status(raw_exchange(s.port,
-                                    "POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: "
+                                    "POST /v1/jobs HTTP/1.1\r\nHost: localhost\r\nContent-Type: "
                                     "application/json\r\nContent-Length: 99999999\r\n\r\n{")),
             413);
   // Really too large, in chunks.
   std::string chunked =
-      "POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+      "POST /v1/jobs HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\n"
       "Transfer-Encoding: chunked\r\n\r\n";
   for (int i = 0; i < 20; ++i) chunked += "1000\r\n" + std::string(4096, ' ') + "\r\n";
   EXPECT_EQ(raw_status(raw_exchange(s.port, chunked)), 413);
-  EXPECT_EQ(raw_status(raw_exchange(s.port, "GET /v1/stats HTTP/1.1\r\nHost: x\r\nX-A: " +
+  EXPECT_EQ(raw_status(raw_exchange(s.port, "GET /v1/stats HTTP/1.1\r\nHost: localhost\r\nX-A: " +
                                                 std::string(10000, 'a') + "\r\n\r\n")),
             431);
-  std::string many = "GET /v1/stats HTTP/1.1\r\nHost: x\r\n";
+  std::string many = "GET /v1/stats HTTP/1.1\r\nHost: localhost\r\n";
   for (int i = 0; i < 1500; ++i) many += "X-" + std::to_string(i) + ": y\r\n";
   EXPECT_EQ(raw_status(raw_exchange(s.port, many + "\r\n")), 431);
   EXPECT_EQ(raw_status(raw_exchange(s.port, post_raw("{}", "application/xml"))), 415);
   EXPECT_EQ(raw_status(raw_exchange(s.port,
-                                    "GET /v1/jobs/..%2f..%2fetc%2fpasswd HTTP/1.1\r\nHost: x\r\n"
+                                    "GET /v1/jobs/..%2f..%2fetc%2fpasswd HTTP/1.1\r\nHost: localhost\r\n"
                                     "Connection: close\r\n\r\n")),
             404);
   EXPECT_EQ(raw_status(raw_exchange(s.port,
-                                    "GET /../../../etc/passwd HTTP/1.1\r\nHost: x\r\n"
+                                    "GET /../../../etc/passwd HTTP/1.1\r\nHost: localhost\r\n"
                                     "Connection: close\r\n\r\n")),
             404);
   EXPECT_EQ(raw_status(raw_exchange(s.port,
-                                    "BREW /v1/jobs HTTP/1.1\r\nHost: x\r\n"
+                                    "BREW /v1/jobs HTTP/1.1\r\nHost: localhost\r\n"
                                     "Connection: close\r\n\r\n")),
             405);
   EXPECT_EQ(raw_status(raw_exchange(s.port,
                                     "PATCH /v1/jobs/j_0000000000000000 HTTP/1.1\r\nHost: "
-                                    "x\r\nConnection: close\r\n\r\n")),
+                                    "localhost\r\nConnection: close\r\n\r\n")),
             405);
   EXPECT_EQ(raw_status(raw_exchange(s.port,
-                                    "GET /v1/plans/%00%ff HTTP/1.1\r\nHost: x\r\n"
+                                    "GET /v1/plans/%00%ff HTTP/1.1\r\nHost: localhost\r\n"
                                     "Connection: close\r\n\r\n")),
             404);
   // Two pipelined requests in one write: both answered, in order.
   const std::string two =
       raw_exchange(s.port,
-                   "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\nGET /v1/nothing HTTP/1.1\r\nHost: x\r\n"
+                   "GET /healthz HTTP/1.1\r\nHost: localhost\r\n\r\nGET /v1/nothing HTTP/1.1\r\nHost: localhost\r\n"
                    "Connection: close\r\n\r\n",
                    5, true);
   EXPECT_EQ(raw_status(two), 200);
@@ -130,7 +130,7 @@ TEST(Hostile, SlowClientsAreCutOffAndOthersStillServed) {
   for (int i = 0; i < 20; ++i) {  // a small slowloris: connections that never finish a request
     auto sock = std::make_unique<asio::ip::tcp::socket>(ioc);
     sock->connect({asio::ip::make_address("127.0.0.1"), s.port});
-    asio::write(*sock, asio::buffer(std::string("GET /v1/stats HTTP/1.1\r\nHost: x\r\n")));
+    asio::write(*sock, asio::buffer(std::string("GET /v1/stats HTTP/1.1\r\nHost: localhost\r\n")));
     slow.push_back(std::move(sock));
   }
   const auto t0 = std::chrono::steady_clock::now();

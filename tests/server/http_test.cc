@@ -397,7 +397,8 @@ TEST(Http, CorsStaticFilesMetrics) {
   EXPECT_EQ(pre.status, 204);
   EXPECT_NE(pre.header("access-control-allow-methods").find("POST"), std::string::npos);
   EXPECT_NE(pre.header("access-control-allow-headers").find("Idempotency-Key"), std::string::npos);
-  EXPECT_EQ(http(s.port, "GET", "/v1/stats").header("access-control-allow-origin"), "*");
+  // Same-origin by default (issue 12 item 10; origin_test.cc has the rest).
+  EXPECT_EQ(http(s.port, "GET", "/v1/stats").header("access-control-allow-origin"), "");
 
   auto index = http(s.port, "GET", "/");
   EXPECT_EQ(index.status, 200);

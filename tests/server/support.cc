@@ -182,6 +182,7 @@ TestServer::TestServer(const Options& o) {
   server::HandlerConfig ac;
   ac.token = o.token;
   ac.auth_reads = o.auth_reads;
+  ac.cors_origin = o.cors_origin;
   ac.dashboard_dir = o.dashboard_dir;
   ac.body_limit = o.body_limit;
   api = std::make_unique<server::RequestHandler>(*engine, ac);

@@ -74,6 +74,7 @@ struct TestServer {
     int max_queued = 1000;
     std::string token;
     bool auth_reads = false;
+    std::string cors_origin;  // "" = same-origin only (the daemon's default)
     std::string dashboard_dir;
     size_t body_limit = 1 << 20;
     size_t header_limit = 16 * 1024;

@@ -149,7 +149,8 @@ export class JobView {
 
   async loadResult() {
     const j = this.job;
-    if (j.state === 'succeeded') {
+    // A bored or cancelled job keeps the plans it found before it stopped (docs/api.md).
+    if (j.state === 'succeeded' || (Array.isArray(j.plans) && j.plans.length)) {
       let ids = Array.isArray(j.plans) ? j.plans.map((p) => p.id || p) : [];
       if (!ids.length && j.shape_hash) ids = plansOf(await api.shapePlans(j.shape_hash)).map((p) => p.id);
       if (!ids.length) {
@@ -222,7 +223,8 @@ export class JobView {
       cancelled: 'The job was cancelled.',
     }[j.state] || '';
     const card = h('section.card.census', {dataset: {testid: 'census'}}, h('h3', 'Why there is no plan'),
-                   h('p', explain));
+                   h('p', explain),
+                   j.outcome && j.outcome.reason ? h('p', {dataset: {testid: 'no-plan-reason'}}, j.outcome.reason) : null);
     const c = kvTable(censusOf(j), 'census-table');
     if (c) card.append(h('h4', 'Census'), c);
     const f = failuresOf(j);

@@ -2,6 +2,7 @@
 // the API layer is testable without a socket and the listener knows no routes.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -29,6 +30,11 @@ struct Response {
   std::string content_type = "application/json";
   std::vector<std::pair<std::string, std::string>> headers;
   std::string body;
+  // A long poll (GET /v1/jobs/{id}?wait=S): when set, this response is not sent. The listener
+  // calls poll(false, out) on a timer about every 100 ms (no thread waits) until it returns true,
+  // then sends out; once poll_for_s has passed it calls poll(true, out), which always fills out.
+  std::function<bool(bool last, Response& out)> poll;
+  double poll_for_s = 0;
 };
 
 // Splits "a=1&b=x%20y" into decoded pairs; false on a malformed %-escape.

@@ -23,6 +23,7 @@ enum class RouteId {
   healthz,
   readyz,
   metrics,
+  openapi,
 };
 
 struct RouteInfo {
@@ -30,7 +31,14 @@ struct RouteInfo {
   const char* pattern;  // OpenAPI form: "/v1/jobs/{id}"
   RouteId id;
   bool probe;  // open even when reads need the token (liveness, readiness, metrics)
+  // The query parameters it reads, comma-separated ("" = none). Any other is refused (400
+  // unknown_query_parameter naming it): "?shape_hash=" must not silently list every job.
+  const char* query;
 };
+
+// The names in q not in route's query list, sorted; empty when every one is known.
+std::vector<std::string> unknown_query_parameters(const RouteInfo& route,
+                                                  const std::map<std::string, std::string>& q);
 
 // Every route, in the order they are matched (not OPTIONS, not the static files).
 std::span<const RouteInfo> routes();

@@ -20,6 +20,13 @@ std::string iso_time(double t);
 nlohmann::json job_view(const storage::JobRecord& j, const std::vector<storage::PlanRecord>* plans,
                         double now);
 
+// Why a run found no plan, in words with the counts, from a job's outcome (solutions_examined,
+// placements_unreachable, failures by rule): "no solution exists ...", "every solution needs an
+// orientation no regrasp reaches ...", "of N solutions examined: for every solution,
+// support/finger/gripper clearance fails for every order (finger_clearance N)". "" for a
+// non-object.
+std::string no_plan_reason(const nlohmann::json& outcome);
+
 // A plan in a list: ids, rank, links, and the plan's own stats.
 nlohmann::json plan_summary(const storage::PlanRecord& p);
 

@@ -22,6 +22,7 @@ struct DaemonConfig {
   double grace_s = 20;    // SIGTERM: how long running jobs may finish before requeue
   std::string port_file;  // write the bound port here once listening
   std::string log_level = "info";
+  bool insecure = false;  // a non-loopback bind without a token is allowed
   bool help = false;
 };
 

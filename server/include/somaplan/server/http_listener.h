@@ -27,7 +27,16 @@ struct ListenerConfig {
   size_t header_limit = 16 * 1024;
   double request_timeout_s = 10;
   double idle_timeout_s = 30;
+  // Host header names accepted besides IP literals and localhost (comma-separated): a request
+  // naming another host is 421, so a DNS name rebound to this address (DNS rebinding) cannot
+  // reach the API from a browser.
+  std::string allowed_hosts;
 };
+
+// True when the Host header (name or IP literal, with or without :port) may reach this
+// daemon: empty (HTTP/1.0), an IP literal (no DNS name, nothing to rebind), "localhost" or a
+// name under ".localhost", or one of allowed_hosts (case-insensitive).
+bool host_allowed(const std::string& host_header, const std::string& allowed_hosts);
 
 class HttpListener {
  public:

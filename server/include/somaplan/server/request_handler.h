@@ -7,7 +7,8 @@
 // - Auth: with a token configured, a mutating request (POST, PUT, PATCH, DELETE) needs
 //   "Authorization: Bearer <token>" (compared in constant time); with auth_reads, so do reads
 //   (except /healthz, /readyz and /metrics, which probes must reach). 401 otherwise.
-// - CORS: every answer carries Access-Control-Allow-Origin; OPTIONS answers a preflight (204).
+// - CORS: same-origin by default; with cors_origin, an answer to a listed Origin carries
+//   Access-Control-Allow-Origin (that origin, Vary: Origin); OPTIONS answers a preflight (204).
 // - A known path with the wrong method: 405 with Allow. Unknown path: 404, or the dashboard's
 //   static files for GET outside /v1.
 #pragma once
@@ -27,7 +28,9 @@ namespace somaplan::server {
 struct HandlerConfig {
   std::string token;        // "" = no auth
   bool auth_reads = false;  // reads need the token too
-  std::string cors_origin = "*";
+  // Origins allowed to read answers from a browser (comma-separated, or "*"). "" = same-origin
+  // only: no Access-Control-Allow-Origin at all, so another site's page cannot read an answer.
+  std::string cors_origin;
   std::string dashboard_dir;       // static files served from "/"; "" or missing = a notice page
   size_t body_limit = 256 * 1024;  // the planner reads at most kMaxInputBytes of JSON
   std::string version = "0.1.0";
@@ -49,9 +52,14 @@ class RequestHandler {
   double uptime_s() const;
   Engine& engine() { return engine_; }
   const HandlerConfig& config() const { return config_; }
+  // The Access-Control-Allow-Origin value for a request's Origin header: origin itself when
+  // cors_origin lists it, "*" when cors_origin is "*", else "" (send none).
+  std::string allowed_origin(const std::string& origin) const;
 
  private:
   api::Response dispatch(const api::Request& req);
+  // CORS headers for origin, and the response counted by status.
+  void finish(api::Response& r, const std::string& origin);
 
   Engine& engine_;
   HandlerConfig config_;

@@ -53,6 +53,15 @@ struct JobFilter {
   int limit = 50;
 };
 
+// What a request with an Idempotency-Key was answered (every answer records its key).
+struct IdempotencyRecord {
+  std::string key;
+  std::string body_hash;  // of the request that first used the key
+  std::string job_id;     // the job answered; "" when the answer was an error
+  std::string answer;     // "created", "existing", or "error <status>"
+  double created_at = 0;
+};
+
 struct RecoverCounts {
   int requeued = 0;
   int cancelled = 0;  // running with cancel requested: finished as cancelled
@@ -74,9 +83,16 @@ class Store {
   // Inserts job unless: idem_key already used (replay or conflict), a job with the same
   // exact_key exists that is not failed/cancelled (existing), or job.state is queued and
   // max_queued jobs are already queued (queue_full; max_queued <= 0 = no limit). plans and
-  // solutions (for a job answered from the cache) go in the same transaction.
+  // solutions (for a job answered from the cache) go in the same transaction. A created or
+  // existing answer records idem_key (with job.idem_body) in the same transaction; queue_full,
+  // a passing condition, records nothing.
   SubmitOutcome submit(JobRecord job, int max_queued, const std::vector<PlanRecord>& plans = {},
                        const std::vector<SolutionRecord>& solutions = {});
+
+  // A request with idem_key answered with an error: records the key with body_hash (the first
+  // answer of a key stands; a later one changes nothing).
+  void record_idempotent_error(const std::string& idem_key, const std::string& body_hash,
+                               int status, double now);
 
   // Takes the oldest queued job: state running, lease to owner until lease_expires, attempts+1,
   // started_at = now.
@@ -113,6 +129,7 @@ class Store {
   // The newest succeeded job with this input_key (the cache), if any.
   std::optional<JobRecord> succeeded_by_input_key(const std::string& input_key) const;
   bool cancel_requested(const std::string& id) const;
+  std::optional<IdempotencyRecord> idempotency(const std::string& idem_key) const;
 
   std::optional<PlanRecord> plan(const std::string& id) const;
   std::vector<PlanRecord> plans_of_job(const std::string& job_id) const;
