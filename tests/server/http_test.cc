@@ -219,12 +219,10 @@ TEST(Http, DeadlineEndsBoredAndAQueuedTwinIsAnsweredByTheWorkerFromTheCache) {
   auto b = post_json(s.port, "/v1/jobs", cube_job(20, 20));
   ASSERT_EQ(a.status, 202);
   ASSERT_EQ(b.status, 202) << "the twin must be queued, not answered at submission";
-  // Complete search of the Bedlam cube outlasts 0.3 s: the deadline stops it. It ends bored,
-  // or succeeded if a plan was found before the deadline (the planner returns what it has).
+  // Complete search of the Bedlam cube outlasts 0.3 s: the deadline stops it, and it ends bored
+  // keeping whatever plans it found (docs/api.md "Job states").
   const json bored = wait_for_job(s.port, slow.body_json()["id"], 20);
-  const std::string state = bored["state"];
-  EXPECT_TRUE(state == "bored" || state == "succeeded") << bored.dump();
-  if (state == "bored") EXPECT_TRUE(bored["plans"].empty());
+  EXPECT_EQ(bored["state"], "bored") << bored.dump();
   EXPECT_LT(bored["timings"]["planning_s"].get<double>(), 0.3 + 2.0) << "deadline not enforced";
   EXPECT_EQ(wait_for_job(s.port, a.body_json()["id"])["state"], "succeeded");
   const json twin = wait_for_job(s.port, b.body_json()["id"]);
