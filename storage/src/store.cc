@@ -297,12 +297,15 @@ std::optional<SubmitOutcome> classify(sqlite3* db, const JobRecord& job,
                                       const SubmitLimits& limits) {
   SubmitOutcome out;
   if (!job.idem_key.empty()) {
-    Stmt s(db, sql("SELECT ", kJobColumns, " FROM jobs WHERE idem_key = ?").c_str());
+    // Every answer to a keyed request recorded the key (submit, record_idempotent_error): the
+    // same body replays the job it was answered with, another body is a conflict.
+    Stmt s(db, "SELECT body_hash, job_id FROM idempotency_keys WHERE key = ?");
     s.bind(job.idem_key);
     if (s.step()) {
-      out.job = read_job(s);
-      out.kind = out.job.idem_body == job.idem_body ? SubmitKind::idempotent_replay
-                                                    : SubmitKind::idempotent_conflict;
+      const std::string body = s.text(0), id = s.text(1);
+      if (!id.empty()) out.job = job_where_id(db, id).value_or(JobRecord{});
+      out.kind = body == job.idem_body && !out.job.id.empty() ? SubmitKind::idempotent_replay
+                                                              : SubmitKind::idempotent_conflict;
       return out;
     }
   }
@@ -466,7 +469,11 @@ SubmitOutcome Store::submit(JobRecord job, int max_queued, const std::vector<Pla
 std::optional<SubmitOutcome> Store::precheck(const JobRecord& job,
                                              const SubmitLimits& limits) const {
   Impl::Reader r(*impl_);
-  return classify(r.db(), job, limits);
+  auto known = classify(r.db(), job, limits);
+  // A keyed request answered by an existing job must record its key, which takes the writer:
+  // leave it to submit().
+  if (known && known->kind == SubmitKind::existing && !job.idem_key.empty()) return std::nullopt;
+  return known;
 }
 
 SubmitOutcome Store::submit(JobRecord job, const SubmitLimits& limits,
@@ -475,8 +482,24 @@ SubmitOutcome Store::submit(JobRecord job, const SubmitLimits& limits,
   std::lock_guard<std::mutex> lock(impl_->write_mutex);
   sqlite3* db = impl_->writer;
   WriteTxn txn(db, &impl_->disk_full);
-  if (auto known = classify(db, job, limits)) return *known;
   SubmitOutcome out;
+  // Records the key with the job it is answered by (created, cached or existing), in this
+  // transaction, so that the key's later use with another body is a conflict (issue 12 item 15).
+  auto record_key = [&](const std::string& job_id, const char* answer) {
+    if (job.idem_key.empty()) return;
+    Stmt s(db,
+           "INSERT OR IGNORE INTO idempotency_keys (key, body_hash, job_id, answer, created_at) "
+           "VALUES (?, ?, ?, ?, ?)");
+    s.bind(job.idem_key).bind(job.idem_body).bind(job_id).bind(answer).bind(job.created_at);
+    s.run();
+  };
+  if (auto known = classify(db, job, limits)) {
+    if (known->kind == SubmitKind::existing) {
+      record_key(known->job.id, "existing");
+      txn.commit();
+    }
+    return *known;
+  }
   {
     Stmt s(db,
            "INSERT INTO jobs (id, state, request_json, input_key, exact_key, shape_hash, idem_key, "
@@ -492,10 +515,24 @@ SubmitOutcome Store::submit(JobRecord job, const SubmitLimits& limits,
   }
   insert_plans(db, plans);
   insert_solutions(db, solutions);
+  record_key(job.id, job.state == kSucceeded ? "cached" : "created");
   out.job = *job_where_id(db, job.id);
   txn.commit();
   out.kind = SubmitKind::created;
   return out;
+}
+
+void Store::record_idempotent_error(const std::string& idem_key, const std::string& body_hash,
+                                    int status, double now) {
+  std::lock_guard<std::mutex> lock(impl_->write_mutex);
+  sqlite3* db = impl_->writer;
+  WriteTxn txn(db, &impl_->disk_full);
+  Stmt s(db,
+         "INSERT OR IGNORE INTO idempotency_keys (key, body_hash, job_id, answer, created_at) "
+         "VALUES (?, ?, '', ?, ?)");
+  s.bind(idem_key).bind(body_hash).bind("error " + std::to_string(status)).bind(now);
+  s.run();
+  txn.commit();
 }
 
 std::optional<JobRecord> Store::lease_next(const std::string& owner, double now,
@@ -651,6 +688,8 @@ int Store::prune(const RetentionPolicy& policy) {
   }
   exec(db, "DELETE FROM solutions WHERE job_id IN (SELECT id FROM temp.prune_ids)");
   exec(db, "DELETE FROM plans WHERE job_id IN (SELECT id FROM temp.prune_ids)");
+  // A pruned job frees its Idempotency-Key (the key answered by it is forgotten with it).
+  exec(db, "DELETE FROM idempotency_keys WHERE job_id IN (SELECT id FROM temp.prune_ids)");
   exec(db, "DELETE FROM jobs WHERE id IN (SELECT id FROM temp.prune_ids)");
   const int n = sqlite3_changes(db);
   exec(db, "DELETE FROM temp.prune_ids");
@@ -709,6 +748,15 @@ bool Store::cancel_requested(const std::string& id) const {
   Stmt s(r.db(), "SELECT cancel_requested FROM jobs WHERE id = ?");
   s.bind(id);
   return s.step() && s.integer(0) != 0;
+}
+
+std::optional<IdempotencyRecord> Store::idempotency(const std::string& idem_key) const {
+  Impl::Reader r(*impl_);
+  Stmt s(r.db(),
+         "SELECT key, body_hash, job_id, answer, created_at FROM idempotency_keys WHERE key = ?");
+  s.bind(idem_key);
+  if (!s.step()) return std::nullopt;
+  return IdempotencyRecord{s.text(0), s.text(1), s.text(2), s.text(3), s.real(4)};
 }
 
 std::optional<PlanRecord> Store::plan(const std::string& id) const {

@@ -203,7 +203,8 @@ export class JobView {
   async loadResult() {
     const j = this.job;
     if (this.runCard) { this.runCard.remove(); this.runCard = null; }
-    if (j.state === 'succeeded') {
+    // A bored or cancelled job keeps the plans it found before it stopped (docs/api.md).
+    if (j.state === 'succeeded' || (Array.isArray(j.plans) && j.plans.length)) {
       let ids = Array.isArray(j.plans) ? j.plans.map((p) => p.id || p) : [];
       if (!ids.length && j.shape_hash) ids = plansOf(await api.shapePlans(j.shape_hash)).map((p) => p.id);
       if (!ids.length) {
@@ -333,7 +334,9 @@ export class JobView {
     const why = whyNoPlan(j);
     const card = h('section.card.census', {dataset: {testid: 'census', reason: why.reason}},
                    h('h3', 'Why there is no plan'),
-                   h('p.why', {dataset: {testid: 'why'}}, why.sentence));
+                   h('p.why', {dataset: {testid: 'why'}}, why.sentence),
+                   // The daemon's own words, with the counts (outcome.reason, docs/api.md).
+                   j.outcome && j.outcome.reason ? h('p', {dataset: {testid: 'no-plan-reason'}}, j.outcome.reason) : null);
     const robot = (j.request && j.request.robot) || {};
     const limits = why.limits.filter((k) => k in robot);
     if (limits.length)

@@ -23,6 +23,7 @@ struct DaemonConfig {
   std::string port_file;  // write the bound port here once listening
   std::string log_level = "info";
   double busy_timeout_s = 5;  // how long to wait for a database lock another process holds
+  bool insecure = false;  // a non-loopback bind without a token is allowed
   bool help = false;
   bool integrity_check = false;  // --integrity-check: check the database, print, exit
 };

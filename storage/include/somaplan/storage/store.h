@@ -103,6 +103,15 @@ struct JobFilter {
   bool newest_first = false;  // issue 15: the dashboard reads the newest page only
 };
 
+// What a request with an Idempotency-Key was answered (every answer records its key).
+struct IdempotencyRecord {
+  std::string key;
+  std::string body_hash;  // of the request that first used the key
+  std::string job_id;     // the job answered; "" when the answer was an error
+  std::string answer;     // "created", "existing", or "error <status>"
+  double created_at = 0;
+};
+
 struct RecoverCounts {
   int requeued = 0;
   int cancelled = 0;  // running with cancel requested: finished as cancelled
@@ -141,7 +150,9 @@ class Store {
   // Inserts job unless: idem_key already used (replay or conflict), a job with the same
   // exact_key exists that is not failed/cancelled (existing), or job.state is queued and
   // max_queued jobs are already queued (queue_full; max_queued <= 0 = no limit). plans and
-  // solutions (for a job answered from the cache) go in the same transaction.
+  // solutions (for a job answered from the cache) go in the same transaction. A created or
+  // existing answer records idem_key (with job.idem_body) in the same transaction; queue_full,
+  // a passing condition, records nothing.
   SubmitOutcome submit(JobRecord job, int max_queued, const std::vector<PlanRecord>& plans = {},
                        const std::vector<SolutionRecord>& solutions = {});
   SubmitOutcome submit(JobRecord job, const SubmitLimits& limits,
@@ -151,6 +162,11 @@ class Store {
   // for it): the replay, conflict, existing job or limit; nullopt when submit would insert.
   // submit() decides again inside its transaction.
   std::optional<SubmitOutcome> precheck(const JobRecord& job, const SubmitLimits& limits) const;
+
+  // A request with idem_key answered with an error: records the key with body_hash (the first
+  // answer of a key stands; a later one changes nothing).
+  void record_idempotent_error(const std::string& idem_key, const std::string& body_hash,
+                               int status, double now);
 
   // Takes the oldest queued job that is not a twin of a running one (same input_key): state
   // running, lease to owner until lease_expires, attempts+1, started_at = now.
@@ -198,6 +214,7 @@ class Store {
   // The newest job with this input_key that ended no_plan after a complete run (no source_job).
   std::optional<JobRecord> no_plan_by_input_key(const std::string& input_key) const;
   bool cancel_requested(const std::string& id) const;
+  std::optional<IdempotencyRecord> idempotency(const std::string& idem_key) const;
 
   std::optional<PlanRecord> plan(const std::string& id) const;
   // derive = false: referring plans come back with plan_json "" (when only ids are wanted).
