@@ -31,7 +31,10 @@ std::vector<std::string> replay_report(const Plan& plan) {
   for (int i = 0; i < stop && i < static_cast<int>(plan.steps.size()); ++i)
     out.push_back("step " + std::to_string(i) + ": " + plan.steps[i].part + " placed");
   if (v) {
-    out.push_back("*" + to_string(*v) + "*");
+    std::string stopped = "*";  // appended: "*" + std::string trips GCC 12's -Wrestrict
+    stopped += to_string(*v);
+    stopped += '*';
+    out.push_back(std::move(stopped));
     out.push_back("Program stopped at step " + std::to_string(v->step));
     return out;
   }

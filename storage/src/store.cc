@@ -195,7 +195,10 @@ RecoverCounts release_orphans(sqlite3* db, double now, int max_attempts, IsOrpha
 std::string check_rows(sqlite3* db, const char* pragma) {
   Stmt s(db, pragma);
   std::string out;
-  while (s.step()) out += (out.empty() ? "" : "\n") + s.text(0);
+  while (s.step()) {  // appended piecewise: "\n" + std::string trips GCC 12's -Wrestrict
+    if (!out.empty()) out += '\n';
+    out += s.text(0);
+  }
   return out.empty() ? "no answer" : out;
 }
 

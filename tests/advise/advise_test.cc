@@ -164,7 +164,9 @@ TEST(Advice, EveryShippedSomaFigurePlansExactlyWhereAdviceSays) {
     EXPECT_LE(r.plans[0].stats.manipulations, a.manipulations) << f.name;
     for (const Step& s : r.plans[0].steps)  // the plan presents the parts as advised
       for (const Presentation& p : a.layout)
-        if (p.part == s.part) EXPECT_EQ(s.presented, p.cells) << f.name << " " << s.part;
+        if (p.part == s.part) {
+          EXPECT_EQ(s.presented, p.cells) << f.name << " " << s.part;
+        }
   }
   EXPECT_GT(advised, 0);  // the library has figures only advice makes buildable
   EXPECT_GT(defaults, 0);
@@ -183,7 +185,9 @@ TEST(Advice, BruteForceAgreesOnShippedFigures) {
     if (advised < 0 || advised > 1 || a.solutions_examined > 400) continue;  // keep it quick
     EXPECT_EQ(brute_min_moved(f.shape, soma_tables(), advised), advised) << f.name;
     // and nothing with fewer moved parts works
-    if (advised > 0) EXPECT_EQ(brute_min_moved(f.shape, soma_tables(), advised - 1), -1) << f.name;
+    if (advised > 0) {
+      EXPECT_EQ(brute_min_moved(f.shape, soma_tables(), advised - 1), -1) << f.name;
+    }
     ++compared;
   }
   EXPECT_GE(compared, 3);
@@ -195,7 +199,7 @@ PartSet small_parts(const std::vector<std::string>& texts) {
   PartSet parts;
   for (size_t i = 0; i < texts.size(); ++i) {
     Shape s = parse_shape_text(texts[i]);
-    parts.push_back(Part{"p" + std::to_string(i), normalize(s.cells)});
+    parts.push_back(Part{std::string("p") + std::to_string(i), normalize(s.cells)});
   }
   return parts;
 }

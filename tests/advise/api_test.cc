@@ -27,7 +27,9 @@ TEST(AdviceApi, AnAdvisedJobPlansWithTheAdvisedLayoutAndSaysWhatMoved) {
   EXPECT_EQ(p.origin.presentations, Origin::advice);
   for (const Step& st : p.steps)  // the plan presents the parts as advised
     for (const Presentation& pr : layout)
-      if (pr.part == st.part) EXPECT_EQ(st.presented, pr.cells) << st.part;
+      if (pr.part == st.part) {
+        EXPECT_EQ(st.presented, pr.cells) << st.part;
+      }
   // The same figure with the default layout: no plan, and the outcome says advice would help.
   auto d = post_json(s.port, "/v1/jobs", {{"figure", "arch"}});
   const json dflt = wait_for_job(s.port, d.body_json()["id"], 60);

@@ -63,7 +63,9 @@ TEST(DefaultLayout, OtherPuzzlesFollowSection2) {
     ASSERT_EQ(l.size(), pz->parts.size());
     EXPECT_EQ(error_code(l, pz->parts), "") << name;
     for (size_t i = 0; i < l.size(); ++i) {
-      EXPECT_EQ(l[i].location, "b" + std::to_string(i + 1));
+      std::string location = "b";  // appended: "b" + std::string trips GCC 12's -Wrestrict
+      location += std::to_string(i + 1);
+      EXPECT_EQ(l[i].location, location);
       bool isolated_exists = false;
       for (const Orientation& o : orientations(pz->parts[i].cells)) {
         int top = bounding_box(o.cells).max.z;
@@ -74,7 +76,9 @@ TEST(DefaultLayout, OtherPuzzlesFollowSection2) {
       int top = bounding_box(l[i].cells).max.z;
       int n = static_cast<int>(
           std::count_if(l[i].cells.begin(), l[i].cells.end(), [&](Cell c) { return c.z == top; }));
-      if (isolated_exists) EXPECT_TRUE(top > 0 && n == 1) << name << " " << l[i].part;
+      if (isolated_exists) {
+        EXPECT_TRUE(top > 0 && n == 1) << name << " " << l[i].part;
+      }
     }
   }
 }

@@ -137,7 +137,9 @@ TEST(FigureCounts, EveryPublishedCountMatchesTheSolver) {
                 static_cast<unsigned long long>(c.rotation_reflection), c.symmetries, c.rotations,
                 c.seconds);
     for (const PublishedCount& p : f.counts) {
-      if (p.kind == CountKind::rotation_reflection) ASSERT_TRUE(c.mirror_closed);
+      if (p.kind == CountKind::rotation_reflection) {
+        ASSERT_TRUE(c.mirror_closed);
+      }
       EXPECT_EQ(of_kind(c, p.kind), p.value) << to_string(p.kind) << " from " << p.source;
     }
     // The solver's symmetry breaking agrees with counting classes by least images.

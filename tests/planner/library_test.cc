@@ -99,9 +99,15 @@ TEST(Library, CountsAreSourcedAndOrdered) {
                                        : both) = c.value;
     }
     // Classes under a larger group are never more numerous.
-    if (fixed && rotation) EXPECT_LE(rotation, fixed);
-    if (rotation && both) EXPECT_LE(both, rotation);
-    if (fixed && both) EXPECT_LE(both, fixed);
+    if (fixed && rotation) {
+      EXPECT_LE(rotation, fixed);
+    }
+    if (rotation && both) {
+      EXPECT_LE(both, rotation);
+    }
+    if (fixed && both) {
+      EXPECT_LE(both, fixed);
+    }
   }
   EXPECT_GE(with_counts, 30);
 }

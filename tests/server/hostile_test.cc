@@ -57,7 +57,9 @@ TEST(Hostile, BodiesGet400WithTheirReason) {
     const auto r = http(s.port, "POST", "/v1/jobs", c.body, {{"Content-Type", "application/json"}});
     EXPECT_EQ(r.status, 400) << c.body.substr(0, 60) << " -> " << r.body.substr(0, 200);
     EXPECT_FALSE(error_code_of(r).empty()) << r.body.substr(0, 200);
-    if (!c.code.empty()) EXPECT_EQ(error_code_of(r), c.code) << r.body.substr(0, 200);
+    if (!c.code.empty()) {
+      EXPECT_EQ(error_code_of(r), c.code) << r.body.substr(0, 200);
+    }
   }
   EXPECT_EQ(http(s.port, "GET", "/healthz").status, 200);
   EXPECT_EQ(http(s.port, "GET", "/v1/stats").body_json()["jobs"]["queued"], 0);

@@ -31,7 +31,9 @@ void expect_error(const HttpResult& r, int status, const std::string& code = "")
   EXPECT_TRUE(b["error"].contains("code"));
   EXPECT_TRUE(b["error"].contains("message"));
   EXPECT_TRUE(b["error"].contains("details"));
-  if (!code.empty()) EXPECT_EQ(b["error"]["code"], code) << r.body;
+  if (!code.empty()) {
+    EXPECT_EQ(b["error"]["code"], code) << r.body;
+  }
 }
 
 TEST(Http, RoundTripSubmitPollPlanVal2SolutionsLists) {

@@ -177,8 +177,15 @@ TEST(Store, PlansAndSolutionsPageByCursor) {
   std::vector<storage::PlanRecord> plans;
   std::vector<storage::SolutionRecord> sols;
   for (int i = 0; i < 5; ++i) {
-    plans.push_back({0, "p" + std::to_string(i), "j1", "h", i, "{}", 1});
-    sols.push_back({0, "h", "j1", "p" + std::to_string(i), "k" + std::to_string(i % 3), "{}"});
+    storage::PlanRecord plan;
+    plan.id = std::string("p") + std::to_string(i);
+    plan.job_id = "j1";
+    plan.shape_hash = "h";
+    plan.rank = i;
+    plan.plan_json = "{}";
+    plan.created_at = 1;
+    plans.push_back(plan);
+    sols.push_back({0, "h", "j1", std::string("p") + std::to_string(i), std::string("k") + std::to_string(i % 3), "{}"});
   }
   s->submit(j, 0, plans, sols);
   auto page1 = s->plans_of_shape("h", 0, 2);
@@ -195,7 +202,7 @@ TEST(Store, PlansAndSolutionsPageByCursor) {
 TEST(Store, JobsPageNewestFirst) {
   TempDir dir;
   auto s = Store::open(dir.file("n.db"));
-  for (int i = 1; i <= 5; ++i) s->submit(job("j" + std::to_string(i)), 0);
+  for (int i = 1; i <= 5; ++i) s->submit(job(std::string("j") + std::to_string(i)), 0);
   s->cancel("j4", 101);  // a state filter applies in either order
   storage::JobFilter f;
   f.newest_first = true;

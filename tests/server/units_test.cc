@@ -96,7 +96,9 @@ void expect_input_error(const std::string& body, const std::string& code,
     api::parse_job_request(body);
     ADD_FAILURE() << "accepted: " << body.substr(0, 80);
   } catch (const InputError& e) {
-    if (!code.empty()) EXPECT_EQ(e.code(), code) << e.what();
+    if (!code.empty()) {
+      EXPECT_EQ(e.code(), code) << e.what();
+    }
     EXPECT_EQ(e.where().rfind(where_prefix, 0), 0u) << e.where() << " / " << e.what();
   }
 }
