@@ -55,39 +55,45 @@ std::string puzzle_of(const json& parts) {
 
 // The request of a job in brief (docs/api.md, "request"): with detail, the target's cells and
 // whether the layout is the default one.
+// A stored request the worker cannot read (the job then ends failed, bad_stored_request) has
+// no brief: null, never an error in the job's view.
 json request_brief(const std::string& request_json, bool detail) {
   const json req = json::parse(request_json, nullptr, false);
   if (!req.is_object()) return nullptr;
-  const json& shape = req.value("shape", json::object());
-  const json& cells = shape.value("cells", json::array());
-  json target = {{"name", shape.value("name", "")}, {"cubies", cells.size()}};
-  if (detail) target["cells"] = cells;
-  json names = json::array();
-  for (const auto& p : req.value("parts", json::array())) names.push_back(p.value("name", ""));
-  const std::string puzzle = puzzle_of(req.value("parts", json::array()));
-  json locations = json::array();
-  for (const auto& p : req.value("layout", json::array()))
-    locations.push_back(p.value("location", ""));
-  json layout = {{"locations", locations}};
-  if (detail) {
-    try {
-      Layout d = default_layout(parse_parts_json(req.at("parts").dump()));
-      std::sort(d.begin(), d.end(),
-                [](const Presentation& a, const Presentation& b) { return a.part < b.part; });
-      layout["default"] = layout_to_json(d) == req.value("layout", json::array());
-    } catch (const std::exception&) {
-      layout["default"] = false;  // a part set without a default layout
+  try {
+    const json& shape = req.value("shape", json::object());
+    const json& cells = shape.value("cells", json::array());
+    json target = {{"name", shape.value("name", "")}, {"cubies", cells.size()}};
+    if (detail) target["cells"] = cells;
+    json names = json::array();
+    for (const auto& p : req.value("parts", json::array())) names.push_back(p.value("name", ""));
+    const std::string puzzle = puzzle_of(req.value("parts", json::array()));
+    json locations = json::array();
+    for (const auto& p : req.value("layout", json::array()))
+      locations.push_back(p.value("location", ""));
+    json layout = {{"locations", locations}};
+    if (detail) {
+      try {
+        Layout d = default_layout(parse_parts_json(req.at("parts").dump()));
+        std::sort(d.begin(), d.end(),
+                  [](const Presentation& a, const Presentation& b) { return a.part < b.part; });
+        layout["default"] = layout_to_json(d) == req.value("layout", json::array());
+      } catch (const std::exception&) {
+        layout["default"] = false;  // a part set without a default layout
+      }
     }
+    return {{"target", target},
+            {"parts",
+             {{"count", names.size()},
+              {"names", names},
+              {"puzzle", puzzle.empty() ? json(nullptr) : json(puzzle)}}},
+            {"robot", req.value("robot", json::object())},
+            {"robot_brief", robot_brief(req.value("robot", json::object()))},
+            {"layout", layout},
+            {"options", req.value("options", json::object())}};
+  } catch (const json::exception&) {
+    return nullptr;
   }
-  return {{"target", target},
-          {"parts",
-           {{"count", names.size()},
-            {"names", names},
-            {"puzzle", puzzle.empty() ? json(nullptr) : json(puzzle)}}},
-          {"robot", req.value("robot", json::object())},
-          {"robot_brief", robot_brief(req.value("robot", json::object()))},
-          {"layout", layout},
-          {"options", req.value("options", json::object())}};
 }
 
 uint64_t count_of(const json& o, const char* key) {
