@@ -41,6 +41,11 @@ const std::map<std::string, std::set<std::string>> kStageMayInclude = {
     {"advise", {"core", "geometry", "input", "plan", "solve", "check", "assemble"}},
 };
 
+// Headers the build writes (not in the tree): every layer may include them.
+const std::set<std::string> kGenerated = {
+    "somaplan/version.h",  // cmake/SomaplanVersion.cmake: the version and git revision
+};
+
 struct Include {
   fs::path file;  // the including file, relative to the root
   int line;
@@ -99,6 +104,7 @@ TEST(Layers, EveryTopLevelFolderIncludesOnlyItselfAndTheLayersBelow) {
   for (const auto& [top, layer] : kLayer) {
     ASSERT_TRUE(fs::is_directory(kRoot / top)) << top;
     for (const Include& inc : includes_under(top)) {
+      if (kGenerated.count(inc.target)) continue;
       const auto target = resolve(inc);
       ASSERT_TRUE(target.has_value()) << where(inc) << ": no such file in the tree";
       const std::string to = *target->begin();
@@ -115,6 +121,7 @@ TEST(Layers, EveryTopLevelFolderIncludesOnlyItselfAndTheLayersBelow) {
 TEST(Layers, PlannerStagesIncludeOnlyTheStagesTheyBuildOn) {
   int checked = 0;
   for (const Include& inc : includes_under("planner")) {
+    if (kGenerated.count(inc.target)) continue;
     const auto target = resolve(inc);
     ASSERT_TRUE(target.has_value()) << where(inc);
     if (*target->begin() != "planner") continue;
