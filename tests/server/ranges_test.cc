@@ -88,7 +88,10 @@ TEST(Ranges, OpenApiStatesTheSameRanges) {
     const std::string field = range.field;
     json schema;
     if (field == "layout[].cells[][]") {
-      schema = request["layout"]["items"]["properties"]["cells"]["items"]["items"];
+      // layout is a list of presentations or "advise" (oneOf); the list states the range.
+      const json& list =
+          request["layout"].contains("oneOf") ? request["layout"]["oneOf"][0] : request["layout"];
+      schema = list["items"]["properties"]["cells"]["items"]["items"];
     } else {
       const size_t dot = field.find('.');
       schema = request[field.substr(0, dot)]["properties"][field.substr(dot + 1)];
