@@ -120,7 +120,9 @@ TEST(Daemon, SigtermDrainsExitsZeroAndRequeuedJobsFinishAfterRestart) {
   auto queued_or_running = http(again.port, "GET", "/v1/jobs?state=running").body_json()["jobs"];
   for (const auto& j : queued_or_running)
     http(again.port, "DELETE", "/v1/jobs/" + j["id"].get<std::string>());
-  for (const auto& j : http(again.port, "GET", "/v1/jobs?state=queued").body_json()["jobs"])
+  // The body in a variable: a range-for over a member of a temporary reads freed memory (ASan).
+  const auto queued = http(again.port, "GET", "/v1/jobs?state=queued").body_json()["jobs"];
+  for (const auto& j : queued)
     http(again.port, "DELETE", "/v1/jobs/" + j["id"].get<std::string>());
   EXPECT_EQ(again.terminate_and_wait(15), 0);
 }

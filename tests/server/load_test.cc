@@ -224,7 +224,8 @@ TEST(Load, CachedCopiesReferToTheStoredPlans) {
     ASSERT_EQ(r.status, 200) << r.body;
     EXPECT_EQ(r.body_json()["disposition"], "cached");
     ASSERT_FALSE(r.body_json()["plans"].empty());
-    for (const auto& p : r.body_json()["plans"]) {
+    const auto plans = r.body_json()["plans"];  // not a member of a temporary (ASan)
+    for (const auto& p : plans) {
       auto plan = http(d.port, "GET", "/v1/plans/" + p.get<std::string>());
       ASSERT_EQ(plan.status, 200) << plan.body;
       json want = body["shape"]["cells"], got = plan.body_json()["target"]["cells"];
@@ -255,7 +256,8 @@ TEST(Load, FinishedJobsArePrunedByCountNeverAReferencedPlan) {
   for (const std::string& id : {source, cached, p1}) {
     auto j = http(d.port, "GET", "/v1/jobs/" + id);
     ASSERT_EQ(j.status, 200) << id;
-    for (const auto& p : j.body_json()["plans"])
+    const auto plans = j.body_json()["plans"];  // not a member of a temporary (ASan)
+    for (const auto& p : plans)
       EXPECT_EQ(http(d.port, "GET", "/v1/plans/" + p.get<std::string>()).status, 200) << p;
   }
   // One more: cached leaves the newest two, and then nothing refers to source.
