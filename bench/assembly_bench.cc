@@ -8,6 +8,10 @@
 //  - BM_Census_*: the whole census (solver included) of four figures; baseline the cube.
 //  - BM_FirstPlan_*: the first checked plan; BM_BestPlan_*: the best plan, complete search.
 //  - BM_Regrasp_Soma: the regrasp tables of the seven parts.
+//  - BM_PlanSearch_*: the complete best-plan search (issue 13): the cube on one thread
+//    (baseline) and on two, and Bedlam's whole search on two (one iteration: minutes of CPU;
+//    run it alone, --benchmark_filter=PlanSearch_Bedlam). Counters: solver nodes, solutions
+//    examined and rejected early (unreachable orientation), solutions per second.
 //
 //   build-asm/bin/assembly_bench
 #include <benchmark/benchmark.h>
@@ -222,6 +226,37 @@ BENCHMARK(BM_Plan_FirstSkyscraper)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Plan_FirstSteps)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Plan_BestTower)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Regrasp_Soma)->Unit(benchmark::kMicrosecond);
+// The complete best-plan search of name on threads threads.
+void plan_search(benchmark::State& state, const char* name, int threads) {
+  const Figure& f = figure(name);
+  const PartSet& parts = parts_of(f);
+  Layout layout = default_layout(parts);
+  PlanOptions o;
+  o.boredom = false;
+  o.threads = threads;
+  PlanResult r;
+  for (auto _ : state) r = plan_assembly(f.shape, parts, layout, RobotSettings{}, o, nullptr);
+  if (!r.complete || r.plans.empty()) state.SkipWithError("the search did not end complete");
+  state.counters["solver_nodes"] = static_cast<double>(r.solver_nodes);
+  state.counters["solutions"] = static_cast<double>(r.solutions_examined);
+  state.counters["rejected_early"] = static_cast<double>(r.solutions_unreachable);
+  state.counters["solutions_per_s"] =
+      static_cast<double>(r.solutions_examined + r.solutions_unreachable) / r.seconds;
+  state.counters["ordering_s"] = r.ordering_seconds;
+  state.counters["manipulations"] = r.plans.empty() ? -1 : r.plans[0].stats.manipulations;
+}
+void BM_PlanSearch_Baseline(benchmark::State& s) {
+  plan_search(s, "cube", 1);
+}
+void BM_PlanSearch_Cube2Threads(benchmark::State& s) {
+  plan_search(s, "cube", 2);
+}
+void BM_PlanSearch_Bedlam(benchmark::State& s) {
+  plan_search(s, "bedlam", 2);
+}
+BENCHMARK(BM_PlanSearch_Baseline)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlanSearch_Cube2Threads)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlanSearch_Bedlam)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 }  // namespace somaplan

@@ -181,7 +181,13 @@ json job_view(const storage::JobRecord& j, const std::vector<storage::PlanRecord
       {"stage", j.stage},
       {"attempts", j.attempts},
       {"cancel_requested", j.cancel_requested},
-      {"progress", {{"solutions_examined", j.solutions_examined}, {"plans_found", j.plans_found}}},
+      // Counts only go up within an attempt; work_fraction is null while nothing is known;
+      // best_proven: the rank-0 plan is the best by the documented ranking (complete search).
+      {"progress",
+       {{"solutions_examined", j.solutions_examined},
+        {"plans_found", j.plans_found},
+        {"best_proven", j.best_proven},
+        {"work_fraction", j.work_fraction >= 0 ? json(std::min(1.0, j.work_fraction)) : json()}}},
       {"timings", timings},
       {"error", j.error_json.empty() ? json(nullptr) : json::parse(j.error_json)},
       {"outcome", outcome},

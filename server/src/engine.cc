@@ -43,7 +43,7 @@ constexpr int kWorkerNice = 10;  // nice value of the planning threads (the rest
 // What the planner found out, kept with the job so that a job without a plan says why.
 json outcome_json(const PlanResult& r) {
   json failures = json::object();
-  for (int f = 0; f <= static_cast<int>(Failure::bored); ++f) {
+  for (int f = 0; f < kFailureCount; ++f) {
     const uint64_t n = f < static_cast<int>(r.failures.size()) ? r.failures[f] : 0;
     if (n) failures[to_string(static_cast<Failure>(f))] = n;
   }
@@ -84,13 +84,13 @@ bool is_default_layout(const Layout& layout, const PartSet& parts) {
 
 const char* stage_name(int stage) {
   switch (stage) {
-    case 0:
+    case kStageSolving:
       return "solving";
-    case 1:
+    case kStageOrdering:
       return "ordering";
-    case 2:
+    case kStageRegrasping:
       return "regrasping";
-    case 3:
+    case kStagePadding:
       return "padding";
     default:
       return "done";
@@ -332,6 +332,13 @@ SubmitResult Engine::submit(const JobSpec& spec, const std::string& idem_key,
     job.stage = "done";
     job.plans_found = plans.size();
     job.source_job = source;
+    job.work_fraction = 1;  // nothing left to search
+    // As proven as the plans it was moved from.
+    try {
+      if (auto from = store_.job(source)) job.best_proven = from->best_proven;
+    } catch (const std::exception& e) {
+      spdlog::warn("job={} cannot read its cache source: {}", job.id, e.what());
+    }
   }
   const auto out = known ? *known : store_.submit(job, limits, plans, solutions);
   result.job = out.job;
@@ -418,14 +425,16 @@ void Engine::run_job(const JobRecord& job, const std::string& owner) {
   spdlog::info("job={} started by {} (attempt {})", job.id, owner, job.attempts);
   auto running = std::make_shared<Running>();
   running->owner = owner;
+  running->shape_hash = job.shape_hash;
   auto finish = [&](const std::string& state, const std::string& error,
                     const std::vector<PlanRecord>& plans, const std::vector<SolutionRecord>& sols,
-                    const std::string& source = "", const std::string& outcome = "") {
+                    const std::string& source = "", const std::string& outcome = "",
+                    bool best_proven = false) {
     const uint64_t examined = running->control.solutions_examined.load();
     bool ok = false;
     try {
       ok = store_.finish(job.id, owner, state, unix_now(), examined, plans.size(), error, plans,
-                         sols, source, outcome);
+                         sols, source, outcome, best_proven, running->control.work_fraction.load());
     } catch (const std::exception& e) {
       spdlog::error("job={} cannot record its end: {}", job.id, e.what());
     }
@@ -464,7 +473,14 @@ void Engine::run_job(const JobRecord& job, const std::string& owner) {
       ++counters_.cache_hits;
       ++counters_.twins_answered;
       spdlog::info("job={} answered from cache (plans of job={})", job.id, source);
-      finish(storage::kSucceeded, "", plans, sols, source);
+      running->control.work_fraction = 1;  // nothing left to search
+      bool proven = false;
+      try {
+        if (auto from = store_.job(source)) proven = from->best_proven;
+      } catch (const std::exception& e) {
+        spdlog::warn("job={} cannot read its cache source: {}", job.id, e.what());
+      }
+      finish(storage::kSucceeded, "", plans, sols, source, "", proven);
       return;
     }
   }
@@ -481,6 +497,19 @@ void Engine::run_job(const JobRecord& job, const std::string& owner) {
   }
 
   if (spec.robot.job_deadline_s > 0) running->deadline = started + spec.robot.job_deadline_s;
+  // The first stage the monitor may report (plan_assembly starts with the regrasp tables; so
+  // does advice, with its pose tables).
+  running->control.stage = kStageRegrasping;
+  // Anytime: the planner hands over each new best list; the monitor publishes it.
+  running->control.on_plans = [r = running.get()](const std::vector<Plan>& best) {
+    std::lock_guard<std::mutex> lock(r->plans_mutex);
+    r->latest = best;
+    // As the final plans will say (below): published and final plans are the same JSON, so
+    // they keep one id.
+    if (r->advised)
+      for (Plan& p : r->latest) p.origin.presentations = Origin::advice;
+    ++r->latest_version;
+  };
   {
     std::lock_guard<std::mutex> lock(mutex_);
     running_[job.id] = running;
@@ -499,6 +528,7 @@ void Engine::run_job(const JobRecord& job, const std::string& owner) {
       // the outcome's advice).
       advice = advise(spec.shape, build_pose_tables(spec.parts, spec.robot),
                       AdviceOptions{spec.options.boredom}, &running->control);
+      running->advised = advice->status == AdviceStatus::advised;
       if (advice->status == AdviceStatus::advised || advice->status == AdviceStatus::defaults_work)
         result = plan_assembly(spec.shape, spec.parts, advice->layout, spec.robot, spec.options,
                                &running->control);
@@ -554,20 +584,11 @@ void Engine::run_job(const JobRecord& job, const std::string& owner) {
       state = running->timed_out ? storage::kBored : storage::kCancelled;
       break;
   }
-  std::vector<PlanRecord> plans;
-  std::vector<std::string> ids;
   const JobKeys keys = job_keys(spec);
-  for (size_t i = 0; i < result.plans.size(); ++i) {
-    PlanRecord p;
-    p.id = new_id("p_");
-    p.job_id = job.id;
-    p.shape_hash = keys.shape_hash;
-    p.rank = static_cast<int>(i);
-    p.plan_json = plan_to_json(result.plans[i]).dump();
-    p.created_at = unix_now();
-    ids.push_back(p.id);
-    plans.push_back(std::move(p));
-  }
+  // The plans keep the ids they were published under.
+  std::vector<PlanRecord> plans = plan_records(*running, job.id, keys.shape_hash, result.plans);
+  std::vector<std::string> ids;
+  for (const PlanRecord& p : plans) ids.push_back(p.id);
   // The state says how the run ended, whatever it found (docs/api.md "Job states"): a job
   // stopped by its deadline is bored and a cancelled one cancelled, each keeping and listing
   // the plans found before it stopped.
@@ -575,12 +596,54 @@ void Engine::run_job(const JobRecord& job, const std::string& owner) {
       running->timed_out && plans.empty()
           ? error_json("deadline", "the job's deadline (robot.job_deadline_s) passed")
           : "";
-  finish(state, error, plans, solutions_of_plans(result.plans, ids, job.id, keys.shape_hash), "",
-         [&] {
-           json o = outcome_json(result);
-           if (advice) o["advice"] = advice_json(*advice, spec.advise);
-           return o.dump();
-         }());
+  finish(
+      state, error, plans, solutions_of_plans(result.plans, ids, job.id, keys.shape_hash), "",
+      [&] {
+        json o = outcome_json(result);
+        if (advice) o["advice"] = advice_json(*advice, spec.advise);
+        return o.dump();
+      }(),
+      result.status == PlanStatus::succeeded && result.complete);
+}
+
+std::vector<PlanRecord> Engine::plan_records(Running& r, const std::string& job_id,
+                                             const std::string& shape_hash,
+                                             const std::vector<Plan>& plans) {
+  std::vector<PlanRecord> out;
+  const double now = unix_now();
+  std::lock_guard<std::mutex> lock(r.plans_mutex);
+  for (size_t i = 0; i < plans.size(); ++i) {
+    PlanRecord p;
+    p.job_id = job_id;
+    p.shape_hash = shape_hash;
+    p.rank = static_cast<int>(i);
+    p.plan_json = plan_to_json(plans[i]).dump();
+    auto [at, fresh] = r.plan_ids.try_emplace(p.plan_json);
+    if (fresh) at->second = new_id("p_");
+    p.id = at->second;
+    p.created_at = now;
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+uint64_t Engine::publish_plans(const std::string& id, Running& r) {
+  std::vector<Plan> latest;
+  uint64_t version;
+  {
+    std::lock_guard<std::mutex> lock(r.plans_mutex);
+    if (r.latest_version == r.published_version) return r.published_count;
+    latest = r.latest;
+    version = r.latest_version;
+  }
+  const bool held = store_.publish(id, r.owner, plan_records(r, id, r.shape_hash, latest));
+  std::lock_guard<std::mutex> lock(r.plans_mutex);
+  if (held) {
+    r.published_version = std::max(r.published_version, version);
+    r.published_count = std::max<uint64_t>(r.published_count, latest.size());
+    spdlog::debug("job={} published {} plans", id, latest.size());
+  }
+  return r.published_count;
 }
 
 void Engine::monitor_loop() {
@@ -595,9 +658,11 @@ void Engine::monitor_loop() {
     const double now = unix_now();
     for (auto& [id, r] : running) {
       try {
+        // Plans first: the plans_found a reader sees are listed.
+        const uint64_t listed = publish_plans(id, *r);
         const bool held = store_.heartbeat(
             id, r->owner, now + config_.lease_s, stage_name(r->control.stage.load()),
-            r->control.solutions_examined.load(), r->control.plans_found.load());
+            r->control.solutions_examined.load(), listed, r->control.work_fraction.load());
         if (!held) r->control.cancel = true;  // someone else owns it now: stop wasting work
         if (store_.cancel_requested(id)) r->control.cancel = true;
       } catch (const std::exception& e) {

@@ -89,6 +89,12 @@ INSERT OR IGNORE INTO idempotency_keys (key, body_hash, job_id, answer, created_
   SELECT idem_key, COALESCE(idem_body, ''), id, 'created', created_at FROM jobs
   WHERE idem_key IS NOT NULL;
 )sql",
+    // issue 13: anytime results. best_proven: the search ended complete, so the first plan is
+    // the best (docs/api.md); work_fraction: the estimate of the search done, -1 = not known.
+    R"sql(
+ALTER TABLE jobs ADD COLUMN best_proven INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN work_fraction REAL NOT NULL DEFAULT -1;
+)sql",
 };
 
 void exec(sqlite3* db, const char* sql) {

@@ -187,6 +187,12 @@ RecoverCounts release_orphans(sqlite3* db, double now, int max_attempts, IsOrpha
     }
     s.bind(o.id);
     s.run();
+    if (!o.cancel_requested) {
+      // Plans published while it ran: a requeued job starts again; a failed one lists none.
+      Stmt d(db, "DELETE FROM plans WHERE job_id = ?");
+      d.bind(o.id);
+      d.run();
+    }
   }
   return counts;
 }
@@ -206,7 +212,7 @@ constexpr const char* kJobColumns =
     "seq, id, state, request_json, input_key, exact_key, shape_hash, idem_key, idem_body, "
     "created_at, started_at, finished_at, lease_owner, lease_expires, stage, "
     "solutions_examined, plans_found, attempts, cancel_requested, error_json, source_job, "
-    "outcome_json, client";
+    "outcome_json, client, best_proven, work_fraction";
 
 JobRecord read_job(const Stmt& s) {
   JobRecord j;
@@ -233,6 +239,8 @@ JobRecord read_job(const Stmt& s) {
   j.source_job = s.text(20);
   j.outcome_json = s.text(21);
   j.client = s.text(22);
+  j.best_proven = s.integer(23) != 0;
+  j.work_fraction = s.real(24);
   return j;
 }
 
@@ -357,7 +365,7 @@ struct Store::Impl {
   std::vector<sqlite3*> free_readers;
   std::atomic<bool> disk_full{false};                // WriteTxn keeps it; writable() probes it
   std::chrono::steady_clock::time_point last_probe;  // guarded by write_mutex
-  PlanResolver resolver;  // set once before reads (set_plan_resolver)
+  PlanResolver resolver;                             // set once before reads (set_plan_resolver)
 
   // A referring plan gets its JSON derived from the stored plan it refers to.
   void resolve(sqlite3* db, PlanRecord& p) const {
@@ -507,13 +515,13 @@ SubmitOutcome Store::submit(JobRecord job, const SubmitLimits& limits,
     Stmt s(db,
            "INSERT INTO jobs (id, state, request_json, input_key, exact_key, shape_hash, idem_key, "
            "idem_body, created_at, started_at, finished_at, stage, solutions_examined, "
-           "plans_found, error_json, source_job, client) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-           "?, ?, ?, ?, ?, ?)");
+           "plans_found, error_json, source_job, client, best_proven, work_fraction) VALUES (?, ?, "
+           "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     s.bind(job.id).bind(job.state).bind(job.request_json).bind(job.input_key).bind(job.exact_key);
     s.bind(job.shape_hash).bind_null_if_empty(job.idem_key).bind_null_if_empty(job.idem_body);
     s.bind(job.created_at).bind(job.started_at).bind(job.finished_at).bind(job.stage);
     s.bind(job.solutions_examined).bind(job.plans_found).bind(job.error_json).bind(job.source_job);
-    s.bind(job.client);
+    s.bind(job.client).bind(job.best_proven ? 1 : 0).bind(job.work_fraction);
     s.run();
   }
   insert_plans(db, plans);
@@ -555,7 +563,8 @@ std::optional<JobRecord> Store::lease_next(const std::string& owner, double now,
   {
     Stmt s(db,
            "UPDATE jobs SET state = 'running', lease_owner = ?, lease_expires = ?, started_at = ?, "
-           "attempts = attempts + 1, stage = 'solving' WHERE id = ?");
+           "attempts = attempts + 1, stage = '', solutions_examined = 0, plans_found = 0, "
+           "work_fraction = -1, best_proven = 0 WHERE id = ?");
     s.bind(owner).bind(lease_expires).bind(now).bind(id);
     s.run();
   }
@@ -565,39 +574,75 @@ std::optional<JobRecord> Store::lease_next(const std::string& owner, double now,
 }
 
 bool Store::heartbeat(const std::string& id, const std::string& owner, double lease_expires,
-                      const std::string& stage, uint64_t solutions_examined, uint64_t plans_found) {
+                      const std::string& stage, uint64_t solutions_examined, uint64_t plans_found,
+                      double work_fraction) {
   std::lock_guard<std::mutex> lock(impl_->write_mutex);
   sqlite3* db = impl_->writer;
   WriteTxn txn(db, &impl_->disk_full);
   Stmt s(db,
-         "UPDATE jobs SET lease_expires = ?, stage = ?, solutions_examined = ?, plans_found = ? "
-         "WHERE id = ? AND state = 'running' AND lease_owner = ?");
-  s.bind(lease_expires).bind(stage).bind(solutions_examined).bind(plans_found).bind(id).bind(owner);
+         "UPDATE jobs SET lease_expires = ?, stage = ?, "
+         "solutions_examined = MAX(solutions_examined, ?), plans_found = MAX(plans_found, ?), "
+         "work_fraction = MAX(work_fraction, ?) WHERE id = ? AND state = 'running' AND "
+         "lease_owner = ?");
+  s.bind(lease_expires).bind(stage).bind(solutions_examined).bind(plans_found);
+  s.bind(work_fraction).bind(id).bind(owner);
   s.run();
   const bool held = sqlite3_changes(db) == 1;
   txn.commit();
   return held;
 }
 
-bool Store::finish(const std::string& id, const std::string& owner, const std::string& state,
-                   double now, uint64_t solutions_examined, uint64_t plans_found,
-                   const std::string& error_json, const std::vector<PlanRecord>& plans,
-                   const std::vector<SolutionRecord>& solutions, const std::string& source_job,
-                   const std::string& outcome_json) {
+bool Store::publish(const std::string& id, const std::string& owner,
+                    const std::vector<PlanRecord>& plans) {
   std::lock_guard<std::mutex> lock(impl_->write_mutex);
   sqlite3* db = impl_->writer;
   WriteTxn txn(db, &impl_->disk_full);
   {
-    Stmt s(
-        db,
-        "UPDATE jobs SET state = ?, finished_at = ?, solutions_examined = ?, plans_found = ?, "
-        "error_json = ?, source_job = ?, outcome_json = ?, lease_owner = NULL, "
-        "lease_expires = 0, stage = 'done' WHERE id = ? AND state = 'running' AND lease_owner = ?");
-    s.bind(state).bind(now).bind(solutions_examined).bind(plans_found).bind(error_json);
-    s.bind(source_job).bind(outcome_json).bind(id).bind(owner);
+    Stmt s(db,
+           "UPDATE jobs SET plans_found = MAX(plans_found, ?) WHERE id = ? AND state = 'running' "
+           "AND lease_owner = ?");
+    s.bind(static_cast<int64_t>(plans.size())).bind(id).bind(owner);
     s.run();
   }
   if (sqlite3_changes(db) != 1) return false;
+  // A running job's plans are never a cached answer's source (only succeeded jobs are), so
+  // nothing refers to the ones replaced.
+  {
+    Stmt s(db, "DELETE FROM plans WHERE job_id = ?");
+    s.bind(id);
+    s.run();
+  }
+  insert_plans(db, plans);
+  txn.commit();
+  return true;
+}
+
+bool Store::finish(const std::string& id, const std::string& owner, const std::string& state,
+                   double now, uint64_t solutions_examined, uint64_t plans_found,
+                   const std::string& error_json, const std::vector<PlanRecord>& plans,
+                   const std::vector<SolutionRecord>& solutions, const std::string& source_job,
+                   const std::string& outcome_json, bool best_proven, double work_fraction) {
+  std::lock_guard<std::mutex> lock(impl_->write_mutex);
+  sqlite3* db = impl_->writer;
+  WriteTxn txn(db, &impl_->disk_full);
+  {
+    Stmt s(db,
+           "UPDATE jobs SET state = ?, finished_at = ?, solutions_examined = ?, plans_found = ?, "
+           "error_json = ?, source_job = ?, outcome_json = ?, lease_owner = NULL, "
+           "lease_expires = 0, stage = 'done', best_proven = ?, "
+           "work_fraction = MAX(work_fraction, ?) WHERE id = ? AND state = 'running' AND "
+           "lease_owner = ?");
+    s.bind(state).bind(now).bind(solutions_examined).bind(plans_found).bind(error_json);
+    s.bind(source_job).bind(outcome_json).bind(best_proven ? 1 : 0).bind(work_fraction);
+    s.bind(id).bind(owner);
+    s.run();
+  }
+  if (sqlite3_changes(db) != 1) return false;
+  {
+    Stmt s(db, "DELETE FROM plans WHERE job_id = ?");  // the anytime ones (publish)
+    s.bind(id);
+    s.run();
+  }
   insert_plans(db, plans);
   insert_solutions(db, solutions);
   txn.commit();
@@ -614,6 +659,11 @@ bool Store::requeue(const std::string& id, const std::string& owner) {
   s.bind(id).bind(owner);
   s.run();
   const bool held = sqlite3_changes(db) == 1;
+  if (held) {
+    Stmt d(db, "DELETE FROM plans WHERE job_id = ?");  // published while running: not final
+    d.bind(id);
+    d.run();
+  }
   txn.commit();
   return held;
 }

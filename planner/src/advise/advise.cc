@@ -33,8 +33,6 @@ const char* to_string(AdviceStatus s) {
 namespace detail {
 namespace {
 
-constexpr int kFailures = static_cast<int>(Failure::bored) + 1;
-
 PartMask bit(int p) {
   return PartMask{1} << p;
 }
@@ -260,7 +258,7 @@ Advice advise(const Shape& target, const PoseTables& tables, const AdviceOptions
   }
 
   Advice a;
-  a.failures.assign(kFailures, 0);
+  a.failures.assign(kFailureCount, 0);
   const int64_t deadline =
       options.boredom ? start + static_cast<int64_t>(robot.job_deadline_s * 1e9) : 0;
   SolverOptions so;

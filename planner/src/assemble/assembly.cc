@@ -10,6 +10,7 @@
 #include "somaplan/assemble/assembly.h"
 
 #include <algorithm>
+#include <exception>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -18,11 +19,11 @@
 #include "ordering.h"
 #include "pads.h"
 #include "regrasp.h"
+#include "somaplan/assemble/wrist.h"
 #include "somaplan/check/check.h"
 #include "somaplan/core/errors.h"
 #include "somaplan/plan/plan_json.h"
 #include "somaplan/solve/solver.h"
-#include "somaplan/assemble/wrist.h"
 
 namespace somaplan {
 
@@ -51,8 +52,6 @@ const char* to_string(Failure f) {
 namespace detail {
 
 namespace {
-
-constexpr int kFailureCount = static_cast<int>(Failure::bored) + 1;
 
 int floor_div2(int v) {
   return v >= 0 ? v / 2 : -((-v + 1) / 2);
@@ -193,104 +192,201 @@ Plan build_plan(const Job& job, const Solution& s, const SolutionModel& m, const
 }
 
 // Ranking (documented in assembly.h): fewer manipulations, fewer pushes, fewer pads in total
-// (less accumulated spacing), then the earlier solution.
-using RankKey = std::tuple<int, int, int, uint64_t>;
+// (less accumulated spacing), then the solution's canonical key. A total order on the plans a
+// job can produce, so the best_k kept do not depend on the order solutions arrive in.
+struct RankKey {
+  int manipulations = 0, pushes = 0, pads = 0;
+  std::vector<int> key;  // plan_key
+  bool operator<(const RankKey& o) const {
+    return std::tie(manipulations, pushes, pads, key) <
+           std::tie(o.manipulations, o.pushes, o.pads, o.key);
+  }
+};
 
-RankKey rank_key(const Plan& p) {
-  int pads = 0;
-  for (const Step& st : p.steps) pads += st.pad_x + st.pad_y;
-  return {p.stats.manipulations, p.stats.pushes, pads, p.stats.solution_index};
+// plan_key from a solution: the part covering each cell of sorted_target.
+std::vector<int> cells_key(const Cells& sorted_target, const Solution& s) {
+  std::vector<int> key(sorted_target.size(), -1);
+  for (const PlacedPart& p : s.parts) {
+    for (const Cell& c : p.cells) {
+      auto it = std::lower_bound(sorted_target.begin(), sorted_target.end(), c);
+      if (it != sorted_target.end() && *it == c) key[it - sorted_target.begin()] = p.part;
+    }
+  }
+  return key;
 }
 
-RankKey rank_key(const Order& o, const Pads& pads, uint64_t index) {
+RankKey rank_key(const Order& o, const Pads& pads, std::vector<int> key) {
   int sum = 0;
   for (size_t i = 0; i < pads.x.size(); ++i) sum += pads.x[i] + pads.y[i];
-  return {o.manipulations, o.pushes, sum, index};
+  return {o.manipulations, o.pushes, sum, std::move(key)};
 }
 
-bool better(const Plan& a, const Plan& b) {
-  return rank_key(a) < rank_key(b);
-}
+// The best_k plans so far, best first, shared by the planning threads.
+class BestPlans {
+ public:
+  BestPlans(int best_k, PlanControl* control) : best_k_(best_k), control_(control) {}
+
+  // False when a plan of this rank would not be kept (best_k better ones are kept already).
+  bool would_keep(const RankKey& k) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return kept_.size() < static_cast<size_t>(best_k_) || k < kept_.back().first;
+  }
+  // Keeps plan if it ranks among the best_k; tells the control's on_plans when the list changes.
+  void offer(RankKey k, Plan plan) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto at = std::upper_bound(kept_.begin(), kept_.end(), k,
+                               [](const RankKey& a, const auto& e) { return a < e.first; });
+    if (at - kept_.begin() >= best_k_) return;
+    kept_.insert(at, {std::move(k), std::move(plan)});
+    if (kept_.size() > static_cast<size_t>(best_k_)) kept_.pop_back();
+    if (!control_) return;
+    // The plans kept (at most best_k), not every plan ever accepted: a count that only goes up.
+    control_->plans_found.store(kept_.size());
+    if (control_->on_plans) control_->on_plans(plans_locked());
+  }
+  size_t size() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return kept_.size();
+  }
+  std::vector<Plan> plans() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return plans_locked();
+  }
+
+ private:
+  std::vector<Plan> plans_locked() const {
+    std::vector<Plan> out;
+    for (const auto& e : kept_) out.push_back(e.second);
+    return out;
+  }
+  const int best_k_;
+  PlanControl* const control_;
+  mutable std::mutex mutex_;
+  std::vector<std::pair<RankKey, Plan>> kept_;  // best first
+};
 
 }  // namespace detail
+
+std::vector<int> plan_key(const Plan& plan) {
+  const Cells cells = sorted(plan.target.cells);
+  std::vector<int> key(cells.size(), -1);
+  for (const Step& st : plan.steps) {
+    int part = -1;
+    for (size_t i = 0; i < plan.parts.size(); ++i)
+      if (plan.parts[i].name == st.part) part = static_cast<int>(i);
+    for (const Cell& c : st.final_cells) {
+      auto it = std::lower_bound(cells.begin(), cells.end(), c);
+      if (it != cells.end() && *it == c) key[it - cells.begin()] = part;
+    }
+  }
+  return key;
+}
 
 PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout& layout,
                          const RobotSettings& robot, const PlanOptions& options,
                          PlanControl* control) {
   using namespace detail;
   const int64_t start = now_ns();
-  if (control) control->stage.store(2);  // the regrasp tables come first
+  if (control) control->stage.store(kStageRegrasping);  // the regrasp tables come first
   Job job = prepare(target, parts, layout, robot);
-  if (control) control->stage.store(0);
   PlanResult result;
   result.failures.assign(kFailureCount, 0);
   result.placements_removed = placements_removed(job);
   result.regrasp_seconds = (now_ns() - start) * 1e-9;
+  if (control) control->stage.store(kStageSolving);
   const int64_t job_deadline =
       options.boredom ? start + static_cast<int64_t>(robot.job_deadline_s * 1e9) : 0;
   const int best_k = std::max(1, options.best_k);
-  bool cancelled = false, job_bored = false;
+  const Cells sorted_target = sorted(target.cells);
 
+  // The solver's order does not matter (the ranking is a total order), so it searches in its
+  // own fastest order, on every thread, and the sink runs on those threads at once.
   SolverOptions so;
-  so.threads = 1;  // deterministic solution order; the search stops from the sink
-  // The source's solution order (live lists and their cuts, but the static cell order): plans
-  // of equal rank are told apart by their solution's index in it, so the plans stay as they were.
-  so.fewest_live_options = false;
-  // allow_orientation breaks the target's symmetry, so the solver searches directly here.
-  so.allow_orientation = [&job](int part, int orientation) {
-    return static_cast<bool>(job.regrasp[part].reachable[orientation]);
-  };
+  so.threads = options.first_found ? 1 : std::max(1, options.threads);
+  so.concurrent_sink = true;
+  // Orientations no regrasp reaches: where the problem has symmetries the solver searches one
+  // solution per class and reports the class's images (an orientation filter would break the
+  // symmetry), and the sink rejects the images using such an orientation before any other work;
+  // without symmetries the solver never generates those placements.
+  const bool by_orbits = problem_symmetries(target, parts).size() > 1;
+  bool all_reachable = true;
+  for (const PartRegrasp& r : job.regrasp)
+    for (const auto& reach : r.reachable) all_reachable = all_reachable && reach;
+  so.expand_orbits = true;
+  if (!by_orbits && !all_reachable)
+    so.allow_orientation = [&job](int part, int orientation) {
+      return static_cast<bool>(job.regrasp[part].reachable[orientation]);
+    };
   SolveControl solve_control;
+  auto publish_fraction = [&] {
+    const uint64_t total = solve_control.tasks_total.load();
+    if (control && total > 0)
+      control->work_fraction.store(std::min(1.0, double(solve_control.tasks_done.load()) / total));
+  };
   // The solver may search a long while between two solutions (Bedlam): let it see the job's
   // cancel flag and deadline on its own, not only when it next reports a solution.
-  std::atomic<bool> deadline_passed{false};
+  std::atomic<bool> deadline_passed{false}, cancelled{false}, limit_reached{false};
   solve_control.should_stop = [&]() {
+    publish_fraction();
     if (job_deadline && now_ns() > job_deadline) deadline_passed.store(true);
     return (control && control->cancel.load()) || deadline_passed.load();
   };
-  bool limit_reached = false;  // stopped by max_solutions: nothing is proved
-  SolutionModel model;         // rebuilt in place for every solution
-  uint64_t index = 0;
-  auto sink = [&](const Solution& s) -> bool {
+
+  BestPlans best(best_k, control);
+  std::mutex totals;  // guards result's counters
+  std::atomic<uint64_t> claimed{0}, unreachable{0};
+  auto examine = [&](const Solution& s) -> bool {
     if (control && control->cancel.load()) {
       cancelled = true;
       return false;
     }
-    const uint64_t i = index++;
-    ++result.solutions_examined;
-    if (control) {
-      control->solutions_examined.store(result.solutions_examined);
-      control->stage.store(1);
+    // Cheap rejection, before any model is built: a part in an orientation no regrasp reaches.
+    for (const PlacedPart& p : s.parts) {
+      if (!job.regrasp[p.part].reachable[p.orientation]) {
+        unreachable.fetch_add(1, std::memory_order_relaxed);
+        return true;
+      }
+    }
+    // The arrival index (Plan::stats.solution_index); max_solutions counts exactly.
+    const uint64_t i = claimed.fetch_add(1);
+    if (options.max_solutions && i >= options.max_solutions) {
+      limit_reached = true;
+      return false;
     }
     const int64_t sink_start = now_ns();
+    thread_local SolutionModel model;  // rebuilt in place for every solution, one per thread
     build_model(target, parts, s, job.regrasp, &model);
     const SolutionModel& m = model;
-    Verdict v = verdict(m, robot.max_manipulations, robot.allow_last_push, &result.order);
+    OrderStats os;
+    Verdict v = verdict(m, robot.max_manipulations, robot.allow_last_push, &os);
     Pads pads = pad_offsets(m.touch_x, m.touch_y);
     Failure f = classify(v, pads.cycle);
+    bool bored_here = false;
+    uint64_t rejected = 0, refused = 0;
+    std::string rejection;
     if (f == Failure::none) {
       int64_t now = now_ns();
       int64_t deadline =
           options.boredom ? now + static_cast<int64_t>(robot.solution_budget_s * 1e9) : 0;
       if (job_deadline && (deadline == 0 || job_deadline < deadline)) deadline = job_deadline;
       Order order;
-      OrderStats os;
-      bool found = options.first_found ? first_order(m, robot.max_manipulations,
-                                                     robot.allow_last_push, deadline, &order, &os)
-                                       : best_order(m, robot.max_manipulations,
-                                                    robot.allow_last_push, deadline, &order, &os);
-      result.order += os;
-      if (os.bored) {
+      OrderStats found_stats;
+      bool found = options.first_found
+                       ? first_order(m, robot.max_manipulations, robot.allow_last_push, deadline,
+                                     &order, &found_stats)
+                       : best_order(m, robot.max_manipulations, robot.allow_last_push, deadline,
+                                    &order, &found_stats);
+      os += found_stats;
+      if (found_stats.bored) {
         f = Failure::bored;
-        ++result.solutions_bored;
+        bored_here = true;
         if (control) control->bored.fetch_add(1);
       } else if (!found) {
         // The verdict said an order exists within the limit; the searches must agree.
         throw std::logic_error("assembly planner: verdict and order search disagree");
-      } else if (result.plans.size() >= static_cast<size_t>(best_k) &&
-                 !(rank_key(order, pads, i) < rank_key(result.plans.back()))) {
-        // Ranked out before it is built: the best_k kept so far are all better.
-      } else {
+      } else if (RankKey key = rank_key(order, pads, cells_key(sorted_target, s));
+                 best.would_keep(key)) {
+        // (Otherwise ranked out before it is built: the best_k kept so far are all better.)
         Plan plan = build_plan(job, s, m, order, pads, i);
         // The wrist's roll range is decided here, in the planner (the source left it to the
         // VAL II translation, where only one of two alike grips was in fact possible): a
@@ -299,51 +395,71 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
         std::optional<WristError> wrist_error;
         if (!violation) wrist_error = resolve_wrist(plan, robot).error;
         if (violation) {
-          ++result.plans_rejected;
-          result.last_rejection = to_string(*violation);
+          rejected = 1;
+          rejection = to_string(*violation);
         } else if (wrist_error) {
-          ++result.wrist_refused;
-          result.last_rejection = "wrist: " + to_string(*wrist_error);
+          refused = 1;
+          rejection = "wrist: " + to_string(*wrist_error);
         } else {
-          // Keep the best_k best, in order (upper_bound: equal keys keep arrival order).
-          auto at = std::upper_bound(result.plans.begin(), result.plans.end(), plan, better);
-          if (at - result.plans.begin() < best_k) {
-            result.plans.insert(at, std::move(plan));
-            if (result.plans.size() > static_cast<size_t>(best_k)) result.plans.pop_back();
-          }
-          // The plans kept (at most best_k), not every plan ever accepted: a progress count
-          // that only goes up and ends at the job's number of plans.
-          if (control) control->plans_found.store(result.plans.size());
+          best.offer(std::move(key), std::move(plan));
         }
       }
     }
-    ++result.failures[static_cast<int>(f)];
-    result.ordering_seconds += (now_ns() - sink_start) * 1e-9;
-    if (control) control->stage.store(0);
-    if (options.first_found && result.plans.size() >= static_cast<size_t>(best_k)) return false;
-    if (options.max_solutions && result.solutions_examined >= options.max_solutions) {
+    {
+      std::lock_guard<std::mutex> lock(totals);
+      ++result.solutions_examined;
+      result.solutions_bored += bored_here;
+      result.order += os;
+      result.plans_rejected += rejected;
+      result.wrist_refused += refused;
+      if (!rejection.empty()) result.last_rejection = rejection;
+      ++result.failures[static_cast<int>(f)];
+      result.ordering_seconds += (now_ns() - sink_start) * 1e-9;
+      if (control) control->solutions_examined.store(result.solutions_examined);
+    }
+    if (options.first_found && best.size() >= static_cast<size_t>(best_k)) return false;
+    if (options.max_solutions && i + 1 >= options.max_solutions) {
       limit_reached = true;
       return false;
     }
     if (job_deadline && now_ns() > job_deadline) {
-      job_bored = true;
+      deadline_passed = true;
       return false;
     }
     return true;
   };
+  // The sink runs on the solver's threads: an exception there is carried to this thread.
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  auto sink = [&](const Solution& s) -> bool {
+    try {
+      return examine(s);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      return false;
+    }
+  };
   SolveStats ss = solve(target, parts, SolveMode::all, so, &solve_control, sink);
+  if (error) std::rethrow_exception(error);
   result.solver_nodes = ss.nodes;
-  if (ss.cancelled) {
-    if (control && control->cancel.load()) cancelled = true;
-    if (deadline_passed.load()) job_bored = true;
+  result.solutions_unreachable = unreachable.load();
+  result.plans = best.plans();
+  if (ss.cancelled && control && control->cancel.load()) cancelled = true;
+  const bool stopped_early =
+      options.first_found && result.plans.size() >= static_cast<size_t>(best_k);
+  result.complete = !cancelled && !deadline_passed && !limit_reached && !stopped_early &&
+                    !ss.cancelled && result.solutions_bored == 0;
+  if (control) {
+    if (result.complete) control->work_fraction.store(1.0);
+    control->stage.store(kStageDone);
   }
-  if (control) control->stage.store(4);
   result.seconds = (now_ns() - start) * 1e-9;
   if (cancelled)
     result.status = PlanStatus::cancelled;
   else if (!result.plans.empty())
     result.status = PlanStatus::succeeded;
-  else if (job_bored || result.solutions_bored || limit_reached)
+  else if (deadline_passed || result.solutions_bored || limit_reached)
     result.status = PlanStatus::bored;
   else
     result.status = PlanStatus::no_plan;

@@ -8,27 +8,44 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "somaplan/geometry/parts.h"
-#include "somaplan/plan/plan.h"
 #include "somaplan/geometry/robot.h"
+#include "somaplan/plan/plan.h"
 
 namespace somaplan {
 
-// Ranking of plans: fewer manipulations in total, then fewer pushes, then fewer pad offsets in
-// total (less accumulated spacing for zvpaticube to close), then the earlier solution in the
-// solver's deterministic order. Within one solution the order is the cheapest by the same
-// (manipulations, pushes); among equals, the dynamic program's first (lowest part index first).
+// Ranking of plans, a total order that does not depend on the order the solver reports
+// solutions in (so the solver may search in any order, on any number of threads): fewer
+// manipulations in total, then fewer pushes, then fewer pad offsets in total (less accumulated
+// spacing for zvpaticube to close), then the solution's canonical key (plan_key below: the part
+// covering each target cell, cells in sorted order; the lower key first). Within one solution
+// the order is the cheapest by the same (manipulations, pushes); among equals, the dynamic
+// program's first (lowest part index first).
 struct PlanOptions {
   int best_k = 1;              // how many plans to return, best first
   bool boredom = true;         // false: complete search (no per-solution budget, no deadline)
   uint64_t max_solutions = 0;  // stop after examining this many solutions (0: no limit)
   // Stop as soon as best_k plans are found, each from its solution's first order found
   // depth-first (fast; not the best plans). Default: examine every solution, best orders.
+  // Runs on one thread, so that the plans found first are the same from run to run.
   bool first_found = false;
+  // Threads the search runs on: the solver's and, on the same threads, every solution's
+  // ordering, grasp, regrasp and pad stages and the plan check.
+  int threads = 2;
 };
+
+// The tie-break of the ranking above, part of a plan's identity: for each target cell in sorted
+// order, the index (in plan.parts) of the part whose final cells cover it. Equal for two plans
+// exactly when they build the same fixed-position solution with the same parts in the same
+// places (identical parts swapped give different keys).
+std::vector<int> plan_key(const Plan& plan);
+
+// Failure reasons counted (the size of PlanResult::failures and Census::failures).
+inline constexpr int kFailureCount = 8;  // Failure::none .. Failure::bored
 
 // What the ordering searches did and what each rule saved (ordering.h explains each).
 struct OrderStats {
@@ -60,14 +77,35 @@ enum class Failure {
 };
 
 const char* to_string(Failure f);
+static_assert(kFailureCount == static_cast<int>(Failure::bored) + 1);
 
-// Watch and steer a running plan/census from another thread.
+// PlanControl::stage: the stage running now. A planning run goes regrasping (the regrasp
+// tables) -> solving (the solver, with every solution it reports taken through the ordering,
+// grasp, regrasp and pad stages and the plan check at once, on the same threads) -> done.
+// ordering and padding are the per-solution stages of a census-style single-threaded caller.
+enum PlanStage : int {
+  kStageSolving = 0,
+  kStageOrdering = 1,
+  kStageRegrasping = 2,
+  kStagePadding = 3,
+  kStageDone = 4,
+};
+
+// Watch and steer a running plan/census from another thread. Every count only goes up.
 struct PlanControl {
   std::atomic<bool> cancel{false};
   std::atomic<uint64_t> solutions_examined{0};
-  std::atomic<uint64_t> plans_found{0};
+  std::atomic<uint64_t> plans_found{0};  // plans kept so far (at most best_k)
   std::atomic<uint64_t> bored{0};
-  std::atomic<int> stage{0};  // 0 solving, 1 ordering, 2 regrasping, 3 padding, 4 done
+  std::atomic<int> stage{kStageSolving};  // a PlanStage
+  // An estimate of the fraction of the search done, 0..1, from the solver's split of its tree
+  // (tasks finished of tasks made; tasks are unequal, so a progress bar, not a forecast); 1
+  // once the search is complete; negative while nothing is known (before the split is made).
+  std::atomic<double> work_fraction{-1.0};
+  // Anytime results: called with the best plans so far (best first, at most best_k, each one
+  // passed check_plan) every time that list changes, one call at a time, from a planning
+  // thread, which waits for it: copy what is needed and return. Empty = not called.
+  std::function<void(const std::vector<Plan>&)> on_plans;
 };
 
 // Counts over every fixed-position solution (RULES.md 8 gives the cube's figures).
@@ -104,6 +142,12 @@ struct PlanResult {
   double regrasp_seconds = 0;   // building the regrasp tables
   double ordering_seconds = 0;  // per-solution stages (orders, pads, plans, check_plan)
   OrderStats order;             // the ordering searches, summed over solutions
+  // Fixed solutions the solver reported with an orientation no regrasp reaches, rejected before
+  // the ordering search (the orbit search cannot drop those placements itself); not examined.
+  uint64_t solutions_unreachable = 0;
+  // The search ran to its end (no budget, deadline, limit, first_found or cancel stopped it):
+  // the first plan is the best of all by the ranking above, and no_plan is a proof.
+  bool complete = false;
   uint64_t plans_rejected = 0;  // plans check_plan refused (a planner bug if ever non-zero)
   uint64_t wrist_refused = 0;   // plans whose motions leave the wrist's roll range (wrist.h)
   std::string last_rejection;

@@ -16,8 +16,12 @@
 // - Retention: every prune_interval_s the monitor prunes finished jobs (storage::Store::prune)
 //   older than retain_age_s or beyond the newest retain_jobs.
 // - One monitor thread, every heartbeat_s: extends the leases of running jobs and records their
-//   progress, applies cancels requested through the store, enforces each job's deadline, and
-//   requeues jobs whose lease expired (another daemon's crash leaves them running).
+//   progress, publishes the best plans each has found so far (anytime: every one checked, each
+//   keeping its id while it stays among the job's best_k; a running job lists them), applies
+//   cancels requested through the store, enforces each job's deadline, and requeues jobs whose
+//   lease expired (another daemon's crash leaves them running).
+// - A job's progress counts and work_fraction only go up within an attempt; best_proven is set
+//   when the job ends succeeded after a complete search (or is answered from a job that did).
 // - drain(): no new jobs (submit answers draining), no new leases; running jobs get grace_s to
 //   finish, then are stopped and requeued (not cancelled), so a restart runs them again.
 #pragma once
@@ -124,10 +128,26 @@ class Engine {
   struct Running {
     PlanControl control;
     std::string owner;
+    std::string shape_hash;
     double deadline = 0;               // unix seconds; 0 = none
     std::atomic<bool> requeue{false};  // stopped by drain: give back, don't cancel
     std::atomic<bool> timed_out{false};
+    std::atomic<bool> advised{false};  // planning with an advised layout: plans say so
+    // Anytime plans: the planner's latest best list (set from its threads), and what the
+    // monitor has published of it. Guarded by plans_mutex.
+    std::mutex plans_mutex;
+    std::vector<Plan> latest;
+    uint64_t latest_version = 0, published_version = 0;
+    uint64_t published_count = 0;  // plans listed in the store: the progress reported
+    std::map<std::string, std::string> plan_ids;  // plan JSON -> its id, stable once published
   };
+  // The latest best list of a running job as plan records with their stable ids (new ids for
+  // plans not seen before). Takes r.plans_mutex.
+  std::vector<storage::PlanRecord> plan_records(Running& r, const std::string& job_id,
+                                                const std::string& shape_hash,
+                                                const std::vector<Plan>& plans);
+  // Publishes r's latest best list if it changed; returns how many plans the job lists.
+  uint64_t publish_plans(const std::string& id, Running& r);
 
   storage::SubmitLimits submit_limits() const;
   void worker_loop(int index);

@@ -33,9 +33,12 @@ struct JobRecord {
   std::string lease_owner;  // worker holding a running job
   double lease_expires = 0;
   std::string stage;  // planner stage while running
+  // Progress; within one attempt each only goes up (a new attempt starts again from 0).
   uint64_t solutions_examined = 0;
-  uint64_t plans_found = 0;
-  int attempts = 0;  // times a worker took it (more than 1 after a crash or drain)
+  uint64_t plans_found = 0;   // plans listed so far (anytime: published while running)
+  double work_fraction = -1;  // estimate of the search done, 0..1; negative = not known
+  bool best_proven = false;   // the search ended complete: the rank-0 plan is the best
+  int attempts = 0;           // times a worker took it (more than 1 after a crash or drain)
   bool cancel_requested = false;
   std::string error_json;  // {"code","message","details"} or ""
   std::string source_job;  // answered from the cache: the job whose plans were transformed

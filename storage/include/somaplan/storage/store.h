@@ -172,18 +172,28 @@ class Store {
   // running, lease to owner until lease_expires, attempts+1, started_at = now.
   std::optional<JobRecord> lease_next(const std::string& owner, double now, double lease_expires);
 
-  // Progress while running; also extends the lease. False when the lease is no longer owner's.
+  // Progress while running; also extends the lease. The counts and work_fraction never go down
+  // (a smaller value than the stored one leaves it). False when the lease is no longer owner's.
   bool heartbeat(const std::string& id, const std::string& owner, double lease_expires,
-                 const std::string& stage, uint64_t solutions_examined, uint64_t plans_found);
+                 const std::string& stage, uint64_t solutions_examined, uint64_t plans_found,
+                 double work_fraction = -1);
 
-  // Ends a running job (terminal state) with its plans and solutions. False (nothing written)
-  // when owner no longer holds the lease.
+  // Anytime results: a running job's plans so far, best first, replace the ones it published
+  // before, in one transaction (readers see the old list or the new one); plans_found rises to
+  // plans.size(). The caller keeps a plan's id while the plan stays in the list. False (nothing
+  // written) when owner no longer holds the lease.
+  bool publish(const std::string& id, const std::string& owner,
+               const std::vector<PlanRecord>& plans);
+
+  // Ends a running job (terminal state) with its plans (replacing those it published) and
+  // solutions. False (nothing written) when owner no longer holds the lease.
   bool finish(const std::string& id, const std::string& owner, const std::string& state, double now,
               uint64_t solutions_examined, uint64_t plans_found, const std::string& error_json,
               const std::vector<PlanRecord>& plans, const std::vector<SolutionRecord>& solutions,
-              const std::string& source_job = "", const std::string& outcome_json = "");
+              const std::string& source_job = "", const std::string& outcome_json = "",
+              bool best_proven = false, double work_fraction = -1);
 
-  // Gives a running job back to the queue (drain at shutdown).
+  // Gives a running job back to the queue (drain at shutdown); the plans it published go.
   bool requeue(const std::string& id, const std::string& owner);
 
   // Running jobs whose lease expired before now go back to queued (or end failed after
