@@ -114,7 +114,9 @@ TEST(AnytimePlan, EachNewBestListIsHandedOverAndProgressOnlyGoesUp) {
     last_size = list.size();
     for (size_t i = 0; i < list.size(); ++i) {
       EXPECT_FALSE(check_plan(list[i]).has_value());
-      if (i > 0) EXPECT_FALSE(ranks_before(list[i], list[i - 1])) << "not best first";
+      if (i > 0) {
+        EXPECT_FALSE(ranks_before(list[i], list[i - 1])) << "not best first";
+      }
     }
   }
   ASSERT_EQ(lists.back().size(), r.plans.size());

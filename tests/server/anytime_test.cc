@@ -95,7 +95,9 @@ void expect_monotone(const std::vector<json>& views) {
     EXPECT_GE(s, 0) << "unknown stage " << v["stage"];
     EXPECT_GE(s, stage) << "stage went back to " << v["stage"];
     stage = std::max(stage, s);
-    if (v["state"] == "running") EXPECT_FALSE(p["best_proven"].get<bool>()) << v.dump();
+    if (v["state"] == "running") {
+      EXPECT_FALSE(p["best_proven"].get<bool>()) << v.dump();
+    }
     // The plans listed are the plans counted.
     EXPECT_EQ(v["plans"].size(), p["plans_found"].get<size_t>()) << v.dump();
   }
