@@ -627,7 +627,8 @@ bool Store::finish(const std::string& id, const std::string& owner, const std::s
   WriteTxn txn(db, &impl_->disk_full);
   {
     Stmt s(db,
-           "UPDATE jobs SET state = ?, finished_at = ?, solutions_examined = ?, plans_found = ?, "
+           "UPDATE jobs SET state = ?, finished_at = ?, "
+           "solutions_examined = MAX(solutions_examined, ?), plans_found = ?, "
            "error_json = ?, source_job = ?, outcome_json = ?, lease_owner = NULL, "
            "lease_expires = 0, stage = 'done', best_proven = ?, "
            "work_fraction = MAX(work_fraction, ?) WHERE id = ? AND state = 'running' AND "

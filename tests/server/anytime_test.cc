@@ -141,7 +141,7 @@ TEST(Anytime, BestProvenIsFalseWhileRunningAndTrueWhenTheSearchEnds) {
   Daemon d(dir.file("data"), {"--workers", "1"});
   ASSERT_NE(d.port, 0);
   const auto t0 = std::chrono::steady_clock::now();
-  // The tower: thousands of solutions, so the job runs long enough to be seen running.
+  // The cube, best 16 of all its plans: long enough to be seen running.
   auto sub = post_json(d.port, "/v1/jobs",
                        {{"figure", "cube"}, {"options", {{"best_k", 16}, {"boredom", false}}}});
   ASSERT_EQ(sub.status, 202) << sub.body;
@@ -274,6 +274,9 @@ TEST(AnytimeStore, PublishedPlansAreListedWhileRunningAndReplacedByTheFinalOnes)
   // Someone else's lease: nothing written.
   EXPECT_FALSE(s->publish("j1", "other", {plan("pX", "j1", 0)}));
   EXPECT_FALSE(s->plan("pX"));
+  // The planner's own count may be smaller than what heartbeats recorded (advice counts apart):
+  // the job's progress keeps the larger.
+  ASSERT_TRUE(s->heartbeat("j1", "w", 200, "solving", 120, 2, 0.9));
   // finish replaces the published plans with the final ones and records the proof.
   ASSERT_TRUE(s->finish("j1", "w", storage::kSucceeded, 150, 99, 2, "",
                         {plan("pC", "j1", 0), plan("pB", "j1", 1)}, {}, "", "", true, 1.0));
@@ -281,6 +284,7 @@ TEST(AnytimeStore, PublishedPlansAreListedWhileRunningAndReplacedByTheFinalOnes)
   const JobRecord j = *s->job("j1");
   EXPECT_TRUE(j.best_proven);
   EXPECT_DOUBLE_EQ(j.work_fraction, 1.0);
+  EXPECT_EQ(j.solutions_examined, 120u);
   EXPECT_EQ(j.stage, "done");
   // A finished job publishes nothing more.
   EXPECT_FALSE(s->publish("j1", "w", {plan("pY", "j1", 0)}));

@@ -186,7 +186,9 @@ class Store {
                const std::vector<PlanRecord>& plans);
 
   // Ends a running job (terminal state) with its plans (replacing those it published) and
-  // solutions. False (nothing written) when owner no longer holds the lease.
+  // solutions; solutions_examined and work_fraction never go below what heartbeats recorded
+  // (advice and planning count separately). False (nothing written) when owner no longer holds
+  // the lease.
   bool finish(const std::string& id, const std::string& owner, const std::string& state, double now,
               uint64_t solutions_examined, uint64_t plans_found, const std::string& error_json,
               const std::vector<PlanRecord>& plans, const std::vector<SolutionRecord>& solutions,
