@@ -8,6 +8,8 @@
 //   build/bin/solver_bench                                  # everything but the Bedlam census
 //   build/bin/solver_bench --benchmark_filter=BM_Bedlam_    # Bedlam's 19186 classes, new vs old
 //   build/bin/solver_bench --benchmark_filter=BedlamAblation  # each technique switched off
+//   build/bin/solver_bench --benchmark_filter=BedlamFixed     # the 460,464 fixed solutions
+//   build/bin/solver_bench --benchmark_filter='SomaFigures|CensusThreads'
 //
 // Families named *_Baseline with the source's search (source_search_options()) compare the
 // solver before issue 13 with today's; the *Ablation families switch one technique off each.
@@ -20,6 +22,7 @@
 
 #include "bench_figures.h"
 #include "ratio_reporter.h"
+#include "somaplan/assemble/assembly.h"
 #include "somaplan/input/library.h"
 #include "somaplan/solve/solver.h"
 
@@ -173,6 +176,27 @@ void BM_SomaFigures_Baseline(benchmark::State& s) {
 void BM_SomaFigures_Live(benchmark::State& s) {
   run_soma_figures(s, with(2));
 }
+void BM_SomaFigures_Live1Thread(benchmark::State& s) {
+  run_soma_figures(s, with(1));
+}
+
+// The cube's census (every solution through every planning stage) on one thread against two,
+// same process: the census's speed-up from the second core.
+void census_on(benchmark::State& state, int threads) {
+  const Figure& f = figure("cube");
+  const PartSet& parts = parts_of(f);
+  const Layout layout = default_layout(parts);
+  Census c;
+  for (auto _ : state) c = census(f.shape, parts, layout, RobotSettings{}, nullptr, threads);
+  state.counters["solutions"] = static_cast<double>(c.fixed_solutions);
+  state.counters["assemblable"] = static_cast<double>(c.assemblable.back());
+}
+void BM_CensusThreads_Baseline(benchmark::State& s) {
+  census_on(s, 1);
+}
+void BM_CensusThreads_Two(benchmark::State& s) {
+  census_on(s, 2);
+}
 
 // Today's core with each technique switched off on its own (cube, direct count, one thread).
 void BM_CubeLiveAblation_Baseline(benchmark::State& s) {
@@ -219,6 +243,16 @@ void BM_Bedlam_Live1Thread(benchmark::State& s) {
   run(s, "bedlam", SolveMode::distinct, with(1));
 }
 
+// Bedlam's 460,464 fixed-position solutions: by orbits (what `somaplan solve --count` does),
+// and searched for directly (what a plan search over every solution needs when it filters
+// orientations, so that orbits cannot be used). Baseline: the orbit count.
+void BM_BedlamFixed_Baseline(benchmark::State& s) {
+  run(s, "bedlam", SolveMode::count, with(2));
+}
+void BM_BedlamFixed_Direct(benchmark::State& s) {
+  run(s, "bedlam", SolveMode::count, with(2, false));
+}
+
 // Bedlam's 19186 classes on 2 threads with each technique switched off on its own.
 void BM_BedlamAblation_Baseline(benchmark::State& s) {
   run(s, "bedlam", SolveMode::distinct, with(2));
@@ -248,6 +282,21 @@ void BM_BedlamAblation_TwoWords(benchmark::State& s) {
   o.one_word_fast_path = false;
   run(s, "bedlam", SolveMode::distinct, o);
 }
+void BM_BedlamAblation_NoSealedPockets(benchmark::State& s) {
+  SolverOptions o = with(2);
+  o.sealed_pocket_cut = false;
+  run(s, "bedlam", SolveMode::distinct, o);
+}
+void BM_BedlamAblation_CountsTo8(benchmark::State& s) {
+  SolverOptions o = with(2);
+  o.exact_counts_to_16 = false;
+  run(s, "bedlam", SolveMode::distinct, o);
+}
+void BM_BedlamAblation_OldSymmetryPart(benchmark::State& s) {
+  SolverOptions o = with(2);
+  o.fewest_orbit_representatives = false;
+  run(s, "bedlam", SolveMode::distinct, o);
+}
 void BM_BedlamAblation_RootSplit(benchmark::State& s) {
   SolverOptions o = with(2);
   o.split_tasks = 2;  // as good as splitting at the root: the symmetry representatives only
@@ -273,6 +322,9 @@ BENCHMARK(BM_CubeCoreDistinct_Live)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CubeCoreDistinct_Live2Threads)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SomaFigures_Baseline)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SomaFigures_Live)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SomaFigures_Live1Thread)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CensusThreads_Baseline)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CensusThreads_Two)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_CubeLiveAblation_Baseline)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CubeLiveAblation_StaticOrder)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CubeLiveAblation_NoPartBranching)->Unit(benchmark::kMillisecond);
@@ -292,6 +344,17 @@ BENCHMARK(BM_BedlamAblation_NoPartBranching)
 BENCHMARK(BM_BedlamAblation_WithRegions)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_BedlamAblation_Scalar)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_BedlamAblation_TwoWords)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_BedlamAblation_NoSealedPockets)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
+BENCHMARK(BM_BedlamAblation_CountsTo8)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_BedlamAblation_OldSymmetryPart)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
+BENCHMARK(BM_BedlamFixed_Baseline)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_BedlamFixed_Direct)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_BedlamAblation_RootSplit)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
@@ -303,7 +366,7 @@ int main(int argc, char** argv) {
   std::vector<char*> args(argv, argv + argc);
   bool filtered = false;
   for (char* a : args) filtered |= std::string(a).rfind("--benchmark_filter", 0) == 0;
-  static char default_filter[] = "--benchmark_filter=-BM_Bedlam(_|Ablation)";
+  static char default_filter[] = "--benchmark_filter=-BM_Bedlam(_|Ablation|Fixed)";
   if (!filtered) args.push_back(default_filter);
   int n = static_cast<int>(args.size());
   benchmark::Initialize(&n, args.data());

@@ -9,6 +9,8 @@
 #include "commands.h"
 #include "progress.h"
 #include "somaplan/assemble/assembly.h"
+#include "somaplan/core/options.h"
+#include "somaplan/solve/solver.h"
 
 namespace somaplan::cli {
 
@@ -16,7 +18,7 @@ namespace {
 
 const char* kCensusUsage =
     "usage: somaplan census --shape NAME|--shape-file F [--parts NAME|--parts-file F]\n"
-    "                       [--layout F] [--robot F] [--json]\n";
+    "                       [--layout F] [--robot F] [--json] [--threads N]\n";
 
 }  // namespace
 
@@ -30,10 +32,14 @@ int census_command(const Args& args) {
   AssemblyProblem problem;
   std::vector<std::string> rest = parse_assembly_problem(args, &problem);
   bool json = false;
-  for (const std::string& a : rest) {
-    if (a == "--json")
+  int threads = SolverOptions{}.threads;
+  for (size_t i = 0; i < rest.size(); ++i) {
+    const std::string& a = rest[i];
+    if (a == "--json") {
       json = true;
-    else {
+    } else if (a == "--threads" && i + 1 < rest.size()) {
+      threads = static_cast<int>(parse_integer_option(a, rest[++i], 1, 256));
+    } else {
       std::fputs(kCensusUsage, stderr);
       throw InputError("usage", a, "unknown option '" + a + "'");
     }
@@ -46,7 +52,7 @@ int census_command(const Args& args) {
       return "census: " + ProgressLine::si(n) + " solutions examined, " +
              ProgressLine::si(n / std::max(seconds, 1e-3)) + " per second";
     });
-    c = census(problem.target, problem.parts, problem.layout, problem.robot, &control);
+    c = census(problem.target, problem.parts, problem.layout, problem.robot, &control, threads);
   }
   if (json) {
     nlohmann::json j;

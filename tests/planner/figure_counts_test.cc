@@ -167,6 +167,8 @@ TEST(FigureCounts, BedlamDistinctSolutions) {
               static_cast<unsigned long long>(st.solutions), st.seconds,
               static_cast<unsigned long long>(st.nodes));
   EXPECT_EQ(st.solutions, f->published_count);
+  // The tree is fixed (the same on any number of threads): its size is the solver's figure.
+  EXPECT_EQ(st.nodes, 13213031u);
 }
 
 }  // namespace

@@ -261,6 +261,9 @@ TEST(Solver, EveryLiveTechniqueKeepsTheCount) {
     o.one_word_fast_path = mask & 8;
     o.check_walled_off_regions = mask & 16;
     o.threads = mask & 32 ? 2 : 1;
+    o.sealed_pocket_cut = mask % 3 != 0;
+    o.fewest_orbit_representatives = mask % 5 != 0;
+    o.exact_counts_to_16 = mask % 7 != 0;
     EXPECT_EQ(solve(box(3, 3, 3), soma_parts(), SolveMode::count, o, nullptr, {}).solutions, 11520u)
         << mask;
     EXPECT_EQ(solve(box(3, 3, 3), soma_parts(), SolveMode::distinct, o, nullptr, {}).solutions,
@@ -289,6 +292,38 @@ TEST(Solver, SimdAndScalarSearchTheSameTree) {
     EXPECT_EQ(sa.dead_cells, sb.dead_cells) << mode;
     EXPECT_EQ(sa.dead_parts, sb.dead_parts) << mode;
   }
+}
+
+// Exact work on the cube's 240 classes (the tree is fixed: the same on 1 and 2 threads). The
+// symmetric part with the fewest placements per orbit is restricted (fewer root subtrees) and
+// counts compare exactly to 15: 2421 nodes, against 3339 with the rules before (the old
+// symmetric part, counts to 7).
+TEST(Solver, CubeDistinctNodeCounts) {
+  for (int threads : {1, 2}) {
+    SolverOptions o;
+    o.threads = threads;
+    const SolveStats st = solve(box(3, 3, 3), soma_parts(), SolveMode::distinct, o, nullptr, {});
+    EXPECT_EQ(st.solutions, 240u);
+    EXPECT_EQ(st.nodes, 2421u) << threads;
+    EXPECT_EQ(st.symmetry_placements_removed, 70u);
+    o.fewest_orbit_representatives = false;
+    o.exact_counts_to_16 = false;
+    const SolveStats old = solve(box(3, 3, 3), soma_parts(), SolveMode::distinct, o, nullptr, {});
+    EXPECT_EQ(old.solutions, 240u);
+    EXPECT_EQ(old.nodes, 3339u) << threads;
+  }
+}
+
+// Split tasks start from the live list the split left them (a copy), not from a pass over every
+// placement: the split into hundreds of tasks costs the small cube tree few extra mems.
+TEST(Solver, SplitTasksStartFromTheirSnapshot) {
+  SolverOptions one = one_thread(), two;
+  two.threads = 2;
+  const SolveStats a = solve(box(3, 3, 3), soma_parts(), SolveMode::distinct, one, nullptr, {});
+  const SolveStats b = solve(box(3, 3, 3), soma_parts(), SolveMode::distinct, two, nullptr, {});
+  EXPECT_GT(b.tasks, 100u);
+  EXPECT_EQ(a.nodes, b.nodes);
+  EXPECT_LE(b.placements_tried, a.placements_tried + a.placements_tried / 4);
 }
 
 // The live search cuts dead children before they exist: far fewer nodes than the source's

@@ -364,7 +364,7 @@ bool assign_pads(Plan& plan) {
 }
 
 Census census(const Shape& target, const PartSet& parts, const Layout& layout,
-              const RobotSettings& robot, PlanControl* control) {
+              const RobotSettings& robot, PlanControl* control, int threads) {
   using namespace detail;
   const int64_t start = now_ns();
   Job job = prepare(target, parts, layout, robot);
@@ -379,6 +379,7 @@ Census census(const Shape& target, const PartSet& parts, const Layout& layout,
   // are sums, so the order does not matter: the sink runs on the solver's threads at once (both
   // cores), each with its own model, and only the totals are taken under a lock.
   so.concurrent_sink = true;
+  so.threads = threads;
   // One solution per symmetry class, each class's images reported: about 5x faster than the
   // direct search for the cube's 11520 (bench/solver_bench.cc BM_CubeAll_*).
   so.expand_orbits = true;

@@ -14,26 +14,38 @@ namespace somaplan::detail {
 // True when this build has the AVX2 path and the CPU it runs on supports it.
 bool avx2_available();
 
-// Writes in groups of four, so it may write up to three entries past the returned n; out and
-// out_ids need room for as many entries as masks has (never more than end are written, since
-// an entry is never written past the input it came from).
+// Works in groups of four: it reads up to three entries past end (masks and ids need that much
+// room; they are ignored) and may write up to three entries past the returned n (out and
+// out_ids need room for end + 3 entries).
 uint32_t narrow_avx2(const uint64_t* masks, const uint32_t* ids, uint32_t begin, uint32_t end,
                      uint64_t occupied, uint64_t* out, uint32_t* out_ids, uint32_t n,
                      uint64_t* cover);
 
-// The number of masks[0, n) covering each bit, in bit slices: count = c0 + 2 c1 + 4 c2, or 8
-// and more where sat is set (then c0..c2 are meaningless). out = {c0, c1, c2, sat}.
-void count_cover_avx2(const uint64_t* masks, uint32_t n, uint64_t out[4]);
+// The indices i in [begin, end) whose masks[i] has `bit` set, appended to out[n...]; returns
+// the new n. Reads and writes as narrow_avx2 does (up to three entries past either end).
+uint32_t covering_avx2(const uint64_t* masks, uint32_t begin, uint32_t end, int bit, uint32_t* out,
+                       uint32_t n);
 
-// Adds two bit-sliced counts as count_cover_avx2 writes them (saturating at 8).
-inline void add_sliced(uint64_t a[4], const uint64_t b[4]) {
-  const uint64_t s0 = a[0] ^ b[0], k0 = a[0] & b[0];
-  const uint64_t x1 = a[1] ^ b[1], s1 = x1 ^ k0, k1 = (a[1] & b[1]) | (k0 & x1);
-  const uint64_t x2 = a[2] ^ b[2], s2 = x2 ^ k1, k2 = (a[2] & b[2]) | (k1 & x2);
-  a[0] = s0;
-  a[1] = s1;
-  a[2] = s2;
-  a[3] |= b[3] | k2;
+// Cover counts are exact below kCountCap: the branching rule compares them, and above a dozen
+// or so options the choice matters little (ties go to the static order).
+constexpr int kCountSlices = 4;
+constexpr int kCountCap = 1 << kCountSlices;
+
+// The number of masks[0, n) covering each bit, in bit slices: count = sum of 2^s out[s], or
+// kCountCap and more where out[kCountSlices] (sat) is set (then the slices are meaningless).
+// Reads up to three masks past n (ignored), as narrow_avx2 does.
+void count_cover_avx2(const uint64_t* masks, uint32_t n, uint64_t out[kCountSlices + 1]);
+
+// Adds two bit-sliced counts as count_cover_avx2 writes them (saturating at kCountCap).
+inline void add_sliced(uint64_t a[kCountSlices + 1], const uint64_t b[kCountSlices + 1]) {
+  uint64_t carry = 0;
+  for (int s = 0; s < kCountSlices; ++s) {
+    const uint64_t x = a[s] ^ b[s];
+    const uint64_t next = (a[s] & b[s]) | (carry & x);
+    a[s] = x ^ carry;
+    carry = next;
+  }
+  a[kCountSlices] |= b[kCountSlices] | carry;
 }
 
 }  // namespace somaplan::detail

@@ -45,6 +45,13 @@ bool avx2_available() {
   return yes;
 }
 
+// Lanes [0, valid) of a group of four: the last group of a range is masked rather than finished
+// by a scalar loop (the ranges are short: one kind's live placements, often a few dozen).
+static inline __attribute__((target("avx2"))) __m256i first_lanes(uint32_t valid) {
+  return _mm256_cmpgt_epi64(_mm256_set1_epi64x(static_cast<long long>(valid)),
+                            _mm256_setr_epi64x(0, 1, 2, 3));
+}
+
 __attribute__((target("avx2,popcnt"))) uint32_t narrow_avx2(const uint64_t* masks,
                                                             const uint32_t* ids, uint32_t begin,
                                                             uint32_t end, uint64_t occupied,
@@ -54,10 +61,10 @@ __attribute__((target("avx2,popcnt"))) uint32_t narrow_avx2(const uint64_t* mask
   const __m256i occ = _mm256_set1_epi64x(static_cast<long long>(occupied));
   const __m256i zero = _mm256_setzero_si256();
   __m256i cov = zero;
-  uint32_t i = begin;
-  for (; i + 4 <= end; i += 4) {
+  for (uint32_t i = begin; i < end; i += 4) {
     const __m256i m = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(masks + i));
-    const __m256i fits = _mm256_cmpeq_epi64(_mm256_and_si256(m, occ), zero);
+    __m256i fits = _mm256_cmpeq_epi64(_mm256_and_si256(m, occ), zero);
+    if (end - i < 4) fits = _mm256_and_si256(fits, first_lanes(end - i));
     const int fit = _mm256_movemask_pd(_mm256_castsi256_pd(fits));
     cov = _mm256_or_si256(cov, _mm256_and_si256(m, fits));
     const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(t.masks[fit].data()));
@@ -67,50 +74,64 @@ __attribute__((target("avx2,popcnt"))) uint32_t narrow_avx2(const uint64_t* mask
     _mm_storeu_si128(reinterpret_cast<__m128i*>(out_ids + n), _mm_shuffle_epi8(id, shuffle));
     n += static_cast<uint32_t>(std::popcount(static_cast<unsigned>(fit)));
   }
-  alignas(32) uint64_t lanes[4];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), cov);
-  uint64_t c = *cover | lanes[0] | lanes[1] | lanes[2] | lanes[3];
-  for (; i < end; ++i) {  // the tail, as the scalar loop does it
-    const uint64_t m = masks[i];
-    const bool fit = (m & occupied) == 0;
-    out[n] = m;
-    out_ids[n] = ids[i];
-    c |= m & (uint64_t{0} - static_cast<uint64_t>(fit));
-    n += fit;
+  const __m128i c2 = _mm_or_si128(_mm256_castsi256_si128(cov), _mm256_extracti128_si256(cov, 1));
+  *cover |= static_cast<uint64_t>(_mm_cvtsi128_si64(c2)) |
+            static_cast<uint64_t>(_mm_extract_epi64(c2, 1));
+  return n;
+}
+
+__attribute__((target("avx2,popcnt"))) uint32_t covering_avx2(const uint64_t* masks, uint32_t begin,
+                                                              uint32_t end, int bit, uint32_t* out,
+                                                              uint32_t n) {
+  const CompressTables& t = tables();
+  const __m256i probe = _mm256_set1_epi64x(static_cast<long long>(uint64_t{1} << bit));
+  const __m256i zero = _mm256_setzero_si256();
+  __m128i index =
+      _mm_add_epi32(_mm_set1_epi32(static_cast<int>(begin)), _mm_setr_epi32(0, 1, 2, 3));
+  const __m128i four = _mm_set1_epi32(4);
+  for (uint32_t i = begin; i < end; i += 4) {
+    const __m256i m = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(masks + i));
+    __m256i misses = _mm256_cmpeq_epi64(_mm256_and_si256(m, probe), zero);
+    if (end - i < 4)
+      misses =
+          _mm256_or_si256(misses, _mm256_xor_si256(first_lanes(end - i), _mm256_set1_epi64x(-1)));
+    const int hit = ~_mm256_movemask_pd(_mm256_castsi256_pd(misses)) & 15;
+    const __m128i shuffle = _mm_load_si128(reinterpret_cast<const __m128i*>(t.ids[hit].data()));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + n), _mm_shuffle_epi8(index, shuffle));
+    n += static_cast<uint32_t>(std::popcount(static_cast<unsigned>(hit)));
+    index = _mm_add_epi32(index, four);
   }
-  *cover = c;
   return n;
 }
 
 __attribute__((target("avx2,popcnt"))) void count_cover_avx2(const uint64_t* masks, uint32_t n,
-                                                             uint64_t out[4]) {
+                                                             uint64_t out[kCountSlices + 1]) {
   // Four independent counters, one per lane, added together at the end.
-  __m256i c0 = _mm256_setzero_si256(), c1 = c0, c2 = c0, sat = c0;
-  uint32_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    const __m256i m = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(masks + i));
-    const __m256i k0 = _mm256_and_si256(c0, m);
-    c0 = _mm256_xor_si256(c0, m);
-    const __m256i k1 = _mm256_and_si256(c1, k0);
-    c1 = _mm256_xor_si256(c1, k0);
-    sat = _mm256_or_si256(sat, _mm256_and_si256(c2, k1));
-    c2 = _mm256_xor_si256(c2, k1);
+  __m256i c[kCountSlices], sat = _mm256_setzero_si256();
+  for (__m256i& v : c) v = _mm256_setzero_si256();
+  for (uint32_t i = 0; i < n; i += 4) {
+    __m256i carry = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(masks + i));
+    if (n - i < 4) carry = _mm256_and_si256(carry, first_lanes(n - i));
+    for (__m256i& v : c) {
+      const __m256i next = _mm256_and_si256(v, carry);
+      v = _mm256_xor_si256(v, carry);
+      carry = next;
+    }
+    sat = _mm256_or_si256(sat, carry);
   }
-  alignas(32) uint64_t l[4][4];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(l[0]), c0);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(l[1]), c1);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(l[2]), c2);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(l[3]), sat);
-  uint64_t total[4] = {l[0][0], l[1][0], l[2][0], l[3][0]};
+  alignas(32) uint64_t l[kCountSlices + 1][4];
+  for (int s = 0; s < kCountSlices; ++s) {
+    _mm256_store_si256(reinterpret_cast<__m256i*>(l[s]), c[s]);
+  }
+  _mm256_store_si256(reinterpret_cast<__m256i*>(l[kCountSlices]), sat);
+  uint64_t total[kCountSlices + 1];
+  for (int s = 0; s <= kCountSlices; ++s) total[s] = l[s][0];
   for (int lane = 1; lane < 4; ++lane) {
-    const uint64_t part[4] = {l[0][lane], l[1][lane], l[2][lane], l[3][lane]};
+    uint64_t part[kCountSlices + 1];
+    for (int s = 0; s <= kCountSlices; ++s) part[s] = l[s][lane];
     add_sliced(total, part);
   }
-  for (; i < n; ++i) {  // the tail, one mask at a time
-    const uint64_t one[4] = {masks[i], 0, 0, 0};
-    add_sliced(total, one);
-  }
-  for (int s = 0; s < 4; ++s) out[s] = total[s];
+  for (int s = 0; s <= kCountSlices; ++s) out[s] = total[s];
 }
 
 #else
@@ -124,8 +145,12 @@ uint32_t narrow_avx2(const uint64_t*, const uint32_t*, uint32_t, uint32_t, uint6
   return n;  // never called: avx2_available() is false
 }
 
-void count_cover_avx2(const uint64_t*, uint32_t, uint64_t out[4]) {
-  for (int s = 0; s < 4; ++s) out[s] = 0;  // never called: avx2_available() is false
+void count_cover_avx2(const uint64_t*, uint32_t, uint64_t out[kCountSlices + 1]) {
+  for (int s = 0; s <= kCountSlices; ++s) out[s] = 0;  // never called: avx2_available() is false
+}
+
+uint32_t covering_avx2(const uint64_t*, uint32_t, uint32_t, int, uint32_t*, uint32_t n) {
+  return n;  // never called: avx2_available() is false
 }
 
 #endif

@@ -33,6 +33,8 @@ using detail::Bitmask;
 using detail::Expansion;
 
 constexpr int kPollInterval = 4096;  // nodes between looks at the cancel flag
+// Search time on one thread before the others are started (see Search::run).
+constexpr std::chrono::microseconds kHelperDelay{500};
 
 // Subset sums of the parts left: bit s is set when some sub-multiset has s cubies in all.
 using Sums = std::bitset<kDefaultMaxCells + 1>;
@@ -115,6 +117,7 @@ class Search {
       root_.begin.assign(kinds + 1, 0);
       for (uint32_t id : ids) ++root_.begin[ex.placements[id].kind + 1];
       for (int k = 0; k < kinds; ++k) root_.begin[k + 1] += root_.begin[k];
+      pad(root_);
     }
   }
 
@@ -128,26 +131,33 @@ class Search {
     std::vector<Worker> workers(std::max(threads, 1), Worker(ex_, parts_.size()));
     stats_.tasks = tasks.size();
     if (control_) control_->tasks_total.store(tasks.size());
-    auto work = [&](Worker& w) {
+    // The calling thread searches at once; the other threads start only once it has been at it
+    // for kHelperDelay with tasks left, so that a small tree (a Soma figure: a millisecond or
+    // less) does not pay for starting and joining threads.
+    std::vector<std::thread> pool;
+    auto work = [&](Worker& w, auto&& between_tasks) {
       for (size_t t; (t = next.fetch_add(1)) < tasks.size() && !stop_.load();) {
         poll(w);  // a look at the cancel flag per task, too: a small tree has few polls
         if (stop_.load()) break;
         if (live_) {
-          run_live_task(w, tasks[t]);
+          run_live_task(w, tasks[t], t < snapshots_.size() ? &snapshots_[t] : nullptr);
         } else {
           run_task(w, tasks[t]);
         }
         if (control_) control_->tasks_done.fetch_add(1, std::memory_order_relaxed);
+        between_tasks();
       }
       poll(w);  // the last nodes' count, and the final look at the cancel flag
     };
-    if (threads <= 1) {
-      work(workers[0]);
-    } else {
-      std::vector<std::thread> pool;
-      for (int i = 0; i < threads; ++i) pool.emplace_back(work, std::ref(workers[i]));
-      for (auto& t : pool) t.join();
-    }
+    auto start_helpers = [&] {
+      if (threads <= 1 || !pool.empty() || next.load() >= tasks.size()) return;
+      if (std::chrono::steady_clock::now() - start < kHelperDelay) return;
+      for (int i = 1; i < threads; ++i) {
+        pool.emplace_back([&, i] { work(workers[i], [] {}); });
+      }
+    };
+    work(workers[0], start_helpers);
+    for (auto& t : pool) t.join();
     for (const Worker& w : workers) add_counts(w);
     stats_.placements = ex_.placements.size();
     stats_.rotations_removed = ex_.rotations_removed;
@@ -161,17 +171,26 @@ class Search {
 
  private:
   // A live list: placements grouped by kind (kind k is [begin[k], begin[k+1])), each with its
-  // mask beside its id so that narrowing reads one array in order. c0..c2 and sat are, once
+  // mask beside its id so that narrowing reads one array in order. slice[] and sat are, once
   // counted (count_cover), the number of live placements covering each cubicle in bit slices:
-  // c0 + 2 c1 + 4 c2, or 8 and more where sat is set.
+  // the sum of 2^s slice[s], or kCountCap and more where sat is set.
   struct Level {
     std::vector<Mask> masks;
     std::vector<uint32_t> ids;
     std::vector<uint32_t> begin;
     std::vector<uint32_t> children;  // for_each_child's scratch: indices of one kind's children
-    Mask c0, c1, c2, sat;
+    Mask slice[detail::kCountSlices], sat;
     uint32_t size() const { return begin.back(); }
   };
+
+  // The vector loops work in groups of four and may read or write up to three entries past a
+  // list's end: every list's arrays have kSlack entries of room beyond its live ones.
+  static constexpr uint32_t kSlack = 4;
+  static void pad(Level& l) {
+    l.masks.resize(l.size() + kSlack);
+    l.ids.resize(l.size() + kSlack);
+    l.children.resize(l.size() + kSlack);
+  }
 
   // One per thread, each on its own cache lines: the counters change at every node, and two
   // workers sharing a line made two threads slower than one.
@@ -290,8 +309,12 @@ class Search {
         if (stabilizer.size() == 1) stabilizer.clear();  // only the identity: no leaf check
         reps.push_back({{static_cast<int>(id)}, std::move(stabilizer), false, {}});
       }
-      // Work ~ (sum of stabilizer orders over representatives) / placements of the kind.
-      cost /= std::max<size_t>(total, 1);
+      // fewest_orbit_representatives: the work is about the root's branches, each a subtree,
+      // times the leaf checks its stabilizer asks: the sum of stabilizer orders (Bedlam's X has
+      // 2 orbits of 24 placements each: 2 subtrees against 10 to 30 for the other parts).
+      // Off, the rule before issue 13: that sum per placement of the kind (ties everywhere
+      // when stabilizers are trivial; the first kind wins).
+      if (!options_.fewest_orbit_representatives) cost /= std::max<size_t>(total, 1);
       if (best_kind < 0 || cost < best_cost) {
         best_kind = static_cast<int>(k);
         best_cost = cost;
@@ -334,10 +357,21 @@ class Search {
   // A task's state on a fresh worker: its prefix made, its floors set, its live list narrowed
   // from the root's. False when the state is cut (dead cubicle, dead part, walled-off region);
   // the caller then takes the prefix back as for a live one.
-  bool enter_task(Worker& w, const Task& t, Mask& occupied) {
+  // With a snapshot (the task's live list as the split left it) the narrowing is a copy: a
+  // small tree split into hundreds of tasks would otherwise pay a pass over every placement per
+  // task, more than the tree itself.
+  bool enter_task(Worker& w, const Task& t, Mask& occupied, const Level* snapshot = nullptr) {
     replay(w, t.prefix, occupied);
     if (!t.floor.empty()) w.floor = t.floor;
     const int depth = static_cast<int>(t.prefix.size());
+    if (snapshot && !snapshot->begin.empty()) {
+      Level& l = w.levels[depth];
+      l.begin = snapshot->begin;
+      l.masks.assign(snapshot->masks.begin(), snapshot->masks.begin() + snapshot->size());
+      l.ids.assign(snapshot->ids.begin(), snapshot->ids.begin() + snapshot->size());
+      pad(l);
+      return true;  // the split's narrowing cut it or let it live, and checked its regions
+    }
     if (!narrow(w, root_, w.levels[depth], occupied)) return false;
     return !options_.check_walled_off_regions || t.regions_checked || regions_fillable(w, occupied);
   }
@@ -346,30 +380,41 @@ class Search {
     std::fill(w.floor.begin(), w.floor.end(), 0u);
   }
 
-  void run_live_task(Worker& w, const Task& t) {
+  void run_live_task(Worker& w, const Task& t, const Level* snapshot) {
     Mask occupied;
     w.stabilizer = t.stabilizer.empty() ? nullptr : &t.stabilizer;
-    if (enter_task(w, t, occupied)) dfs_live(w, static_cast<int>(t.prefix.size()), occupied);
+    if (enter_task(w, t, occupied, snapshot)) {
+      dfs_live(w, static_cast<int>(t.prefix.size()), occupied);
+    }
     leave_task(w, t);
   }
 
   // Splits tasks one level at a time, by the live search's own branching, until there are at
   // least `wanted` (or the tree is that small): work from the search's states a few levels
   // down, not from the root, so that the pieces are many and the threads stay balanced.
+  // Each task keeps its live list (snapshots_[i] for tasks[i]) while their total stays within
+  // kSnapshotEntries; the others narrow from the root when they start.
+  static constexpr size_t kSnapshotEntries = size_t{1} << 20;
+
   std::vector<Task> split_live(std::vector<Task> tasks, size_t wanted) {
     Worker w(ex_, parts_.size());
+    std::vector<Level> snaps(tasks.size());
     for (int level = 0; level < 8 && tasks.size() < wanted; ++level) {
       std::vector<Task> deeper;
+      std::vector<Level> deeper_snaps;
+      size_t kept = 0;  // entries in deeper_snaps
       bool split = false;
-      for (const Task& t : tasks) {
+      for (size_t i = 0; i < tasks.size(); ++i) {
+        const Task& t = tasks[i];
         Mask occupied;
         const int depth = static_cast<int>(t.prefix.size());
-        if (!enter_task(w, t, occupied)) {
+        if (!enter_task(w, t, occupied, &snaps[i])) {
           leave_task(w, t);
           continue;  // cut: no task
         }
         if (occupied == full_) {
           deeper.push_back(t);  // a leaf: run as it is
+          deeper_snaps.emplace_back();
           leave_task(w, t);
           continue;
         }
@@ -381,13 +426,23 @@ class Search {
           d.floor = w.floor;
           d.regions_checked = true;  // for_each_child ran the check for this child
           deeper.push_back(std::move(d));
+          Level& snap = deeper_snaps.emplace_back();
+          const Level& next = w.levels[depth + 1];
+          if (kept + next.size() <= kSnapshotEntries) {
+            kept += next.size();
+            snap.begin = next.begin;
+            snap.masks.assign(next.masks.begin(), next.masks.begin() + next.size());
+            snap.ids.assign(next.ids.begin(), next.ids.begin() + next.size());
+          }
         });
         leave_task(w, t);
       }
       tasks = std::move(deeper);
+      snaps = std::move(deeper_snaps);
       if (!split) break;
     }
     add_counts(w);  // the expanded states and the children cut while splitting
+    snapshots_ = std::move(snaps);
     return tasks;
   }
 
@@ -397,10 +452,10 @@ class Search {
   // parts left (dead part), or an empty cubicle that no live placement covers (dead cubicle).
   bool narrow(Worker& w, const Level& from, Level& to, const Mask& occupied) {
     const int kinds = static_cast<int>(ex_.kinds.size());
-    if (to.masks.size() < from.size()) {
-      to.masks.resize(from.size());
-      to.ids.resize(from.size());
-      to.children.resize(from.size());
+    if (to.masks.size() < from.size() + kSlack) {
+      to.masks.resize(from.size() + kSlack);
+      to.ids.resize(from.size() + kSlack);
+      to.children.resize(from.size() + kSlack);
     }
     uint32_t n = 0;
     Mask cover;
@@ -489,33 +544,30 @@ class Search {
     return words == 1 && one;
   }
 
-  // The number of live placements covering each cubicle, in bit slices saturating at 8.
+  // The number of live placements covering each cubicle, in bit slices saturating at
+  // detail::kCountCap.
   void count_cover(Level& l) const {
     if constexpr (W == 1) {
       if (simd_) {
-        uint64_t out[4];
+        uint64_t out[detail::kCountSlices + 1];
         detail::count_cover_avx2(reinterpret_cast<const uint64_t*>(l.masks.data()), l.size(), out);
-        l.c0.w[0] = out[0];
-        l.c1.w[0] = out[1];
-        l.c2.w[0] = out[2];
-        l.sat.w[0] = out[3];
+        for (int s = 0; s < detail::kCountSlices; ++s) l.slice[s].w[0] = out[s];
+        l.sat.w[0] = out[detail::kCountSlices];
         return;
       }
     }
-    Mask c0, c1, c2, sat;
+    Mask c[detail::kCountSlices], sat;
     const uint32_t n = l.size();
     for (uint32_t i = 0; i < n; ++i) {
-      const Mask& m = l.masks[i];
-      const Mask k0 = c0 & m;
-      c0 ^= m;
-      const Mask k1 = c1 & k0;
-      c1 ^= k0;
-      sat |= c2 & k1;
-      c2 ^= k1;
+      Mask carry = l.masks[i];
+      for (int s = 0; s < detail::kCountSlices; ++s) {
+        const Mask next = c[s] & carry;
+        c[s] ^= carry;
+        carry = next;
+      }
+      sat |= carry;
     }
-    l.c0 = c0;
-    l.c1 = c1;
-    l.c2 = c2;
+    for (int s = 0; s < detail::kCountSlices; ++s) l.slice[s] = c[s];
     l.sat = sat;
   }
 
@@ -534,19 +586,22 @@ class Search {
     if (!fewest_) return {empty.lowest(), -1};
     count_cover(l);
     // Least count first by its high slice, then down: the candidates shrink to the minimum.
-    Mask cand = empty.and_not(l.sat);
+    // Counts are exact below 16 (kCountCap), or below 8 without exact_counts_to_16 (the top
+    // slice then counts as saturated).
+    const int slices = options_.exact_counts_to_16 ? detail::kCountSlices : 3;
+    const Mask sat = slices == detail::kCountSlices ? l.sat : l.sat | l.slice[3];
+    Mask cand = empty.and_not(sat);
     int best = 0;
     if (!cand.any()) {
       cand = empty;
-      best = 8;
+      best = 1 << slices;
     } else {
-      const Mask* slices[3] = {&l.c2, &l.c1, &l.c0};
-      for (int s = 0; s < 3; ++s) {
-        const Mask t = cand.and_not(*slices[s]);
+      for (int s = slices - 1; s >= 0; --s) {
+        const Mask t = cand.and_not(l.slice[s]);
         if (t.any()) {
           cand = t;
         } else {
-          best += 4 >> s;
+          best += 1 << s;
         }
       }
     }
@@ -583,7 +638,10 @@ class Search {
     for (int k = k_begin; k < k_end; ++k) {
       const uint32_t begin = here.begin[k], end = here.begin[k + 1];
       uint32_t n = 0;
-      if (c.cell >= 0) {
+      if (c.cell >= 0 && W == 1 && simd_) {
+        n = detail::covering_avx2(reinterpret_cast<const uint64_t*>(here.masks.data()), begin, end,
+                                  c.cell, children, 0);
+      } else if (c.cell >= 0) {
         const int word = c.cell >> 6, bit = c.cell & 63;
         for (uint32_t i = begin; i < end; ++i) {
           children[n] = i;
@@ -840,12 +898,13 @@ class Search {
   SolveControl* control_;
   const SolutionSink& sink_;
 
-  bool live_ = false;       // the live search (options.live_placements)
-  bool fewest_ = false;     // ... branching on the fewest live options
-  bool simd_ = false;       // ... narrowing with AVX2 (one-word boards)
-  Level root_;              // the live list of the empty board
-  std::vector<Mask> halo_;  // per placement: the cubicles face-adjacent to it, outside it
-  int smallest_part_ = 0;   // cubies in the smallest part
+  bool live_ = false;             // the live search (options.live_placements)
+  bool fewest_ = false;           // ... branching on the fewest live options
+  bool simd_ = false;             // ... narrowing with AVX2 (one-word boards)
+  Level root_;                    // the live list of the empty board
+  std::vector<Level> snapshots_;  // per task of the live split: its live list, or none
+  std::vector<Mask> halo_;        // per placement: the cubicles face-adjacent to it, outside it
+  int smallest_part_ = 0;         // cubies in the smallest part
 
   Mask full_;
   std::vector<Mask> masks_;       // per placement
@@ -873,6 +932,7 @@ SolverOptions source_search_options() {
   o.check_walled_off_regions = true;
   o.fewest_alternatives_first = true;
   o.simd = false;
+  o.fewest_orbit_representatives = false;
   return o;
 }
 

@@ -119,8 +119,9 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
 // Used by the planner and by anything that turns a cached plan about the vertical axis.
 bool assign_pads(Plan& plan);
 
-// The census: every fixed-position solution through every stage, complete (no boredom).
+// The census: every fixed-position solution through every stage, complete (no boredom), on
+// `threads` threads (the solver's, each running the stages for the solutions it finds).
 Census census(const Shape& target, const PartSet& parts, const Layout& layout,
-              const RobotSettings& robot, PlanControl* control);
+              const RobotSettings& robot, PlanControl* control, int threads = 2);
 
 }  // namespace somaplan

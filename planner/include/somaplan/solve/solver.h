@@ -10,7 +10,9 @@
 // in solver.cc and counted in SolveStats, so bench/solver_bench.cc can switch each off.
 //
 // Threading: Mode::all and Mode::count and Mode::distinct split the tree a few levels down into
-// a few hundred tasks taken from a shared counter by options.threads threads. The sink is then
+// a few hundred tasks taken from a shared counter by options.threads threads (each task starts
+// from the live list the split left it; the calling thread searches alone for the first half
+// millisecond, so a small tree pays for no threads). The sink is then
 // called from those threads, one call at a time (or concurrently with concurrent_sink); with
 // threads == 1 solutions arrive in a deterministic order.
 #pragma once
@@ -62,12 +64,19 @@ struct SolverOptions {
   // Off, solutions arrive in the source's order (the assembly planner's plan ranking relies on
   // it for its tie-break).
   bool fewest_live_options = true;
+  // With fewest_live_options: cover counts are compared exactly up to 15 (off: up to 7, as
+  // before issue 13; above the cap the static order breaks ties).
+  bool exact_counts_to_16 = true;
   // With fewest_live_options: parts are items too; a part's options are its live placements
   // times its copies left, and it is chosen when that is fewer than the best cubicle's.
   bool branch_on_parts = true;
   // With live_placements: before narrowing a child's list, cut it when the placement just made
   // seals in an empty cubicle, or two, next to it, and every part is larger.
   bool sealed_pocket_cut = true;
+  // Symmetry breaking (distinct mode, orbit expansion) restricts the symmetric part with the
+  // fewest placements per orbit (the fewest root subtrees); off, the rule before issue 13
+  // (least stabilizer work per placement, which ties for most parts).
+  bool fewest_orbit_representatives = true;
   // Targets of at most 64 cubicles use one 64-bit word per board (off: two words).
   bool one_word_fast_path = true;
   // The live-list narrowing with AVX2 where the CPU has it (checked at run time); the scalar
