@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 #include <string>
+#include <thread>
 
 #include "somaplan/core/errors.h"
 #include "somaplan/geometry/parts.h"
@@ -432,6 +433,25 @@ TEST(Solver, ConcurrentSinkAndTaskProgress) {
   EXPECT_GT(st.tasks, 1u);
   EXPECT_EQ(control.tasks_total.load(), st.tasks);
   EXPECT_EQ(control.tasks_done.load(), st.tasks);
+}
+
+// The helper thread starts once the calling thread has searched for half a millisecond, so a
+// tree of about a tenth of a second (the cube's direct count) runs on both threads.
+TEST(Solver, HelperThreadJoinsALargerTree) {
+  SolverOptions o;
+  o.threads = 2;
+  o.expand_orbits = false;
+  o.concurrent_sink = true;
+  std::mutex m;
+  std::set<std::thread::id> threads;
+  const SolveStats st =
+      solve(box(3, 3, 3), soma_parts(), SolveMode::all, o, nullptr, [&](const Solution&) {
+        std::lock_guard<std::mutex> lock(m);
+        threads.insert(std::this_thread::get_id());
+        return true;
+      });
+  EXPECT_EQ(st.solutions, 11520u);
+  EXPECT_EQ(threads.size(), 2u);
 }
 
 TEST(Solver, BadInputIsAnInputError) {
