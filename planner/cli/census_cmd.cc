@@ -56,6 +56,9 @@ int census_command(const Args& args) {
     j["put_graspable_with_push"] = c.put_graspable_with_push;
     j["pad_cycle"] = c.pad_cycle;
     j["assemblable"] = c.assemblable;
+    // Not RULES.md 8's figures: the stricter reading that the push must settle.
+    j["settled_push"] = {{"put_graspable", c.put_graspable_settled_push},
+                         {"assemblable", c.assemblable_settled_push}};
     nlohmann::json f = nlohmann::json::object();
     for (size_t i = 0; i < c.failures.size(); ++i)
       f[to_string(static_cast<Failure>(i))] = c.failures[i];
@@ -78,6 +81,11 @@ int census_command(const Args& args) {
     std::printf("  assemblable with at most %zu manipulation(s) per part: %llu\n", m,
                 static_cast<unsigned long long>(c.assemblable[m]));
   std::printf("  pad cycles: %llu\n", static_cast<unsigned long long>(c.pad_cycle));
+  std::printf("  where the push must also settle (stricter than RULES.md 4): %llu put-graspable,",
+              static_cast<unsigned long long>(c.put_graspable_settled_push));
+  for (uint64_t a : c.assemblable_settled_push)
+    std::printf(" %llu", static_cast<unsigned long long>(a));
+  std::printf(" assemblable\n");
   std::printf("  verdicts:");
   for (size_t i = 0; i < c.failures.size(); ++i)
     std::printf(" %s %llu", to_string(static_cast<Failure>(i)),

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "displaced_pose.h"
 #include "ordering.h"
 #include "pads.h"
 #include "regrasp.h"
@@ -266,6 +267,11 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
     build_model(target, parts, s, job.regrasp, &model);
     const SolutionModel& m = model;
     Verdict v = verdict(m, robot.max_manipulations, robot.allow_last_push, &result.order);
+    if (options.settled_push && drop_unsettled_pushes(&model) > 0) {
+      const bool by_rules = v.with_push > kGraspable;
+      v = verdict(m, robot.max_manipulations, robot.allow_last_push, &result.order);
+      result.unsettled_push += by_rules && v.with_push <= kGraspable;
+    }
     Pads pads = pad_offsets(m.touch_x, m.touch_y);
     Failure f = classify(v, pads.cycle);
     if (f == Failure::none) {
@@ -371,6 +377,7 @@ Census census(const Shape& target, const PartSet& parts, const Layout& layout,
   Census c;
   c.failures.assign(kFailureCount, 0);
   c.assemblable.assign(robot.max_manipulations + 1, 0);
+  c.assemblable_settled_push.assign(robot.max_manipulations + 1, 0);
   const int M = robot.max_manipulations;
   OrderStats os;
   std::atomic<bool> cancelled{false};
@@ -396,6 +403,9 @@ Census census(const Shape& target, const PartSet& parts, const Layout& layout,
     OrderStats local;
     // Without the push allowed by the robot, the with-push figure is the no-push one.
     Verdict v = verdict(m, M, robot.allow_last_push, &local);
+    // The stricter reading, a separate figure: only where some usable push does not settle.
+    Verdict settled = v;
+    if (drop_unsettled_pushes(&model) > 0) settled = verdict(m, M, robot.allow_last_push, &local);
     Pads pads = pad_offsets(m.touch_x, m.touch_y);
     const Failure f = classify(v, pads.cycle);
     std::lock_guard<std::mutex> lock(totals);
@@ -405,8 +415,12 @@ Census census(const Shape& target, const PartSet& parts, const Layout& layout,
     c.pad_cycle += pads.cycle;
     c.put_graspable_no_push += v.no_push >= kGraspable;
     c.put_graspable_with_push += v.with_push >= kGraspable;
+    c.put_graspable_settled_push += settled.with_push >= kGraspable;
     if (!pads.cycle) {
-      for (int k = 0; k <= M; ++k) c.assemblable[k] += v.with_push >= kGraspable + 1 + M - k;
+      for (int k = 0; k <= M; ++k) {
+        c.assemblable[k] += v.with_push >= kGraspable + 1 + M - k;
+        c.assemblable_settled_push[k] += settled.with_push >= kGraspable + 1 + M - k;
+      }
     }
     ++c.failures[static_cast<int>(f)];
     c.ordering_seconds += (now_ns() - sink_start) * 1e-9;

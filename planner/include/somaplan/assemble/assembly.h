@@ -28,6 +28,10 @@ struct PlanOptions {
   // Stop as soon as best_k plans are found, each from its solution's first order found
   // depth-first (fast; not the best plans). Default: examine every solution, best orders.
   bool first_found = false;
+  // A reading stricter than RULES.md 4 (planner/src/assemble/displaced_pose.h): the last part's
+  // push is used only where, released at the displaced pose, the part rests there and stays
+  // stable all the way in. false: RULES.md 4 alone (support not required there).
+  bool settled_push = true;
 };
 
 // What the ordering searches did and what each rule saved (ordering.h explains each).
@@ -77,6 +81,10 @@ struct Census {
   uint64_t put_graspable_with_push = 0;  // ... allowing the last-part push
   uint64_t pad_cycle = 0;
   std::vector<uint64_t> assemblable;  // [m] = assemblable with at most m manipulations/part
+  // The same two figures where the push must also settle (PlanOptions::settled_push): not
+  // RULES.md 8's figures, a stricter reading beside them.
+  uint64_t put_graspable_settled_push = 0;
+  std::vector<uint64_t> assemblable_settled_push;
   std::vector<uint64_t> failures;     // indexed by Failure
   uint64_t nodes = 0;                 // ordering search nodes
   double seconds = 0;
@@ -106,6 +114,9 @@ struct PlanResult {
   OrderStats order;             // the ordering searches, summed over solutions
   uint64_t plans_rejected = 0;  // plans check_plan refused (a planner bug if ever non-zero)
   uint64_t wrist_refused = 0;   // plans whose motions leave the wrist's roll range (wrist.h)
+  // Solutions assemblable by RULES.md alone but only with a push that does not settle, refused
+  // under PlanOptions::settled_push (counted in failures by the furthest rule they then fail).
+  uint64_t unsettled_push = 0;
   std::string last_rejection;
 };
 

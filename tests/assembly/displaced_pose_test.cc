@@ -1,0 +1,135 @@
+// The last part's push must settle (planner/src/assemble/displaced_pose.h): released at the
+// displaced pose, the part rests there, stable, all the way in. A reading stricter than RULES.md 4,
+// which does not require support there; the checker (RULES.md alone) still passes every plan.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "assemble/displaced_pose.h"
+#include "somaplan/assemble/assembly.h"
+#include "somaplan/check/check.h"
+#include "somaplan/input/library.h"
+
+namespace somaplan {
+namespace {
+
+using detail::push_settles;
+
+// rests_on for an assemblage of cells standing on a table at z = 0.
+auto resting_on(const Cells& assemblage) {
+  return [assemblage](Cell c) {
+    return c.z == 0 || std::find(assemblage.begin(), assemblage.end(), Cell{c.x, c.y, c.z - 1}) !=
+                           assemblage.end();
+  };
+}
+
+TEST(DisplacedPose, APartOverTheAssemblageSettles) {
+  // A bar of two on a floor of three: displaced by +x it still lies on the floor.
+  const Cells bar{{0, 0, 1}, {1, 0, 1}};
+  EXPECT_TRUE(push_settles(bar, {1, 0, 0}, resting_on({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}})));
+}
+
+TEST(DisplacedPose, APartHalfOverNothingTopples) {
+  // The same bar on a floor of two: displaced by +x, its centre is over the floor's edge.
+  const Cells floor{{0, 0, 0}, {1, 0, 0}};
+  const Cells bar{{0, 0, 1}, {1, 0, 1}};
+  EXPECT_FALSE(push_settles(bar, {1, 0, 0}, resting_on(floor)));
+  // Displaced by -x the same: one cubie over nothing, the centre on the edge.
+  EXPECT_FALSE(push_settles(bar, {-1, 0, 0}, resting_on(floor)));
+  // Three long, displaced by one, two of three rest: stable.
+  const Cells long_bar{{0, 0, 1}, {1, 0, 1}, {2, 0, 1}};
+  EXPECT_TRUE(push_settles(long_bar, {1, 0, 0}, resting_on({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}})));
+}
+
+TEST(DisplacedPose, APartOverNothingFalls) {
+  // Displaced sideways off a single-column support: nothing is under it at all.
+  EXPECT_FALSE(push_settles({{0, 0, 1}}, {0, 1, 0}, resting_on({{0, 0, 0}})));
+  // On the table nothing can fall.
+  EXPECT_TRUE(push_settles({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {0, -1, 0}, resting_on({})));
+}
+
+// RULES.md 6 on the supported squares, with doubles and no shared code: an independent judge of a
+// plan's displaced pose (the same test as tests/sim/all_figures_test.cc uses).
+bool displaced_pose_stable(const Plan& plan) {
+  const Step& last = plan.steps.back();
+  if (!last.push) return true;
+  std::set<Cell> a;
+  for (size_t i = 0; i + 1 < plan.steps.size(); ++i)
+    a.insert(plan.steps[i].final_cells.begin(), plan.steps[i].final_cells.end());
+  double cx = 0, cy = 0;
+  std::vector<std::pair<double, double>> squares;
+  const Cells& d = last.push->displaced;
+  for (const Cell& c : d) {
+    cx += (c.x + 0.5) / d.size();
+    cy += (c.y + 0.5) / d.size();
+    if (c.z == 0 || a.count({c.x, c.y, c.z - 1})) squares.emplace_back(c.x, c.y);
+  }
+  if (squares.empty()) return false;
+  // Every half-plane through two square corners with all corners on one side must have the
+  // centre strictly on that side (the hull, without building it).
+  std::vector<std::pair<double, double>> pts;
+  for (auto [x, y] : squares)
+    for (double dx : {0.0, 1.0})
+      for (double dy : {0.0, 1.0}) pts.emplace_back(x + dx, y + dy);
+  for (const auto& p : pts)
+    for (const auto& q : pts) {
+      if (p == q) continue;
+      auto side = [&](double x, double y) {
+        return (q.first - p.first) * (y - p.second) - (q.second - p.second) * (x - p.first);
+      };
+      bool all_left = true;
+      for (const auto& r : pts) all_left = all_left && side(r.first, r.second) >= -1e-12;
+      if (all_left && side(cx, cy) <= 1e-12) return false;
+    }
+  return true;
+}
+
+TEST(DisplacedPose, EveryCubePlanPushesOnlyWhereThePartSettles) {
+  PartSet parts = soma_parts();
+  PlanOptions o;
+  o.boredom = false;
+  o.best_k = 5000;
+  const PlanResult strict = plan_assembly(find_figure("cube")->shape, parts, default_layout(parts),
+                                          RobotSettings{}, o, nullptr);
+  o.settled_push = false;
+  const PlanResult rules = plan_assembly(find_figure("cube")->shape, parts, default_layout(parts),
+                                         RobotSettings{}, o, nullptr);
+  // RULES.md 8's figure: 4704 assemblable solutions by the rules alone.
+  EXPECT_EQ(rules.plans.size(), 4704u);
+  EXPECT_EQ(rules.unsettled_push, 0u);
+  int rules_unstable = 0;
+  for (const Plan& p : rules.plans) rules_unstable += !displaced_pose_stable(p);
+  EXPECT_GT(rules_unstable, 0) << "the finding: some rules-only plans release the part unstably";
+  // The stricter planner: every plan still passes the checker and settles at its displaced pose;
+  // the solutions it loses are exactly those the rules allowed only with an unsettled push.
+  ASSERT_FALSE(strict.plans.empty());
+  for (const Plan& p : strict.plans) {
+    EXPECT_FALSE(check_plan(p).has_value());
+    EXPECT_TRUE(displaced_pose_stable(p)) << "solution " << p.stats.solution_index;
+  }
+  EXPECT_GT(strict.unsettled_push, 0u);
+  EXPECT_EQ(strict.plans.size() + strict.unsettled_push, rules.plans.size());
+  EXPECT_LE(static_cast<int>(strict.unsettled_push), rules_unstable);
+}
+
+TEST(DisplacedPose, CensusKeepsRulesFiguresAndAddsTheSettledOnes) {
+  PartSet parts = soma_parts();
+  const Shape cube = find_figure("cube")->shape;
+  Census c = census(cube, parts, default_layout(parts), RobotSettings{}, nullptr);
+  EXPECT_EQ(c.put_graspable_with_push, 6984u);  // RULES.md 8, unchanged
+  ASSERT_EQ(c.assemblable_settled_push.size(), 3u);
+  EXPECT_LT(c.put_graspable_settled_push, c.put_graspable_with_push);
+  EXPECT_GT(c.put_graspable_settled_push, 0u);
+  EXPECT_LE(c.assemblable_settled_push[2], c.assemblable[2]);
+  // The planner, complete and strict, finds a plan for exactly the settled assemblable ones.
+  PlanOptions o;
+  o.boredom = false;
+  o.best_k = 5000;
+  const PlanResult strict =
+      plan_assembly(cube, parts, default_layout(parts), RobotSettings{}, o, nullptr);
+  EXPECT_EQ(strict.plans.size(), c.assemblable_settled_push[2]);
+}
+
+}  // namespace
+}  // namespace somaplan
