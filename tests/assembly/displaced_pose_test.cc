@@ -15,38 +15,55 @@ namespace somaplan {
 namespace {
 
 using detail::push_settles;
+using detail::Square;
+using detail::Supports;
 
-// rests_on for an assemblage of cells standing on a table at z = 0.
-auto resting_on(const Cells& assemblage) {
-  return [assemblage](Cell c) {
-    return c.z == 0 || std::find(assemblage.begin(), assemblage.end(), Cell{c.x, c.y, c.z - 1}) !=
-                           assemblage.end();
-  };
+// The table at z = 0 and the tops of an assemblage's cubies, each moved by (dx, dy) cubits.
+Supports resting_on(const Cells& assemblage, double dx = 0, double dy = 0) {
+  Supports s;
+  s.tops.resize(4);
+  s.tops[0].push_back({-10, -10, 10, 10});
+  for (const Cell& c : assemblage)
+    s.tops[c.z + 1].push_back({c.x + dx, c.y + dy, c.x + dx + 1, c.y + dy + 1});
+  return s;
 }
 
 TEST(DisplacedPose, APartOverTheAssemblageSettles) {
   // A bar of two on a floor of three: displaced by +x it still lies on the floor.
   const Cells bar{{0, 0, 1}, {1, 0, 1}};
-  EXPECT_TRUE(push_settles(bar, {1, 0, 0}, resting_on({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}})));
+  EXPECT_TRUE(push_settles(bar, {1, 0, 0}, 0, 0, resting_on({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}})));
 }
 
 TEST(DisplacedPose, APartHalfOverNothingTopples) {
   // The same bar on a floor of two: displaced by +x, its centre is over the floor's edge.
   const Cells floor{{0, 0, 0}, {1, 0, 0}};
   const Cells bar{{0, 0, 1}, {1, 0, 1}};
-  EXPECT_FALSE(push_settles(bar, {1, 0, 0}, resting_on(floor)));
+  EXPECT_FALSE(push_settles(bar, {1, 0, 0}, 0, 0, resting_on(floor)));
   // Displaced by -x the same: one cubie over nothing, the centre on the edge.
-  EXPECT_FALSE(push_settles(bar, {-1, 0, 0}, resting_on(floor)));
+  EXPECT_FALSE(push_settles(bar, {-1, 0, 0}, 0, 0, resting_on(floor)));
   // Three long, displaced by one, two of three rest: stable.
   const Cells long_bar{{0, 0, 1}, {1, 0, 1}, {2, 0, 1}};
-  EXPECT_TRUE(push_settles(long_bar, {1, 0, 0}, resting_on({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}})));
+  EXPECT_TRUE(
+      push_settles(long_bar, {1, 0, 0}, 0, 0, resting_on({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}})));
 }
 
 TEST(DisplacedPose, APartOverNothingFalls) {
   // Displaced sideways off a single-column support: nothing is under it at all.
-  EXPECT_FALSE(push_settles({{0, 0, 1}}, {0, 1, 0}, resting_on({{0, 0, 0}})));
+  EXPECT_FALSE(push_settles({{0, 0, 1}}, {0, 1, 0}, 0, 0, resting_on({{0, 0, 0}})));
   // On the table nothing can fall.
-  EXPECT_TRUE(push_settles({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {0, -1, 0}, resting_on({})));
+  EXPECT_TRUE(push_settles({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {0, -1, 0}, 0, 0, resting_on({})));
+}
+
+TEST(DisplacedPose, ThePadsMoveWhatItRestsOn) {
+  // Bedlam's S (issue 11): five cubies, displaced -y, resting on two cubies of the layer below
+  // whose squares span y 0..2; the centre is at y 0.1, inside by a tenth of a cubit on whole
+  // cells. The supporting parts stand a pad (1/8 cubit) further along +y: it topples.
+  const Cells s_final{{2, 0, 2}, {2, 0, 3}, {3, 0, 3}, {3, 1, 3}, {3, 2, 3}};
+  const Cells under{{3, 0, 2}, {3, 1, 2}};
+  EXPECT_TRUE(push_settles(s_final, {0, -1, 0}, 0, 0, resting_on(under)));
+  EXPECT_FALSE(push_settles(s_final, {0, -1, 0}, 0, 0, resting_on(under, 0, 0.125)));
+  // Its own pad along +y brings it back over them.
+  EXPECT_TRUE(push_settles(s_final, {0, -1, 0}, 0, 0.125, resting_on(under, 0, 0.125)));
 }
 
 // RULES.md 6 on the supported squares, with doubles and no shared code: an independent judge of a

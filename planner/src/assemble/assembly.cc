@@ -267,12 +267,13 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
     build_model(target, parts, s, job.regrasp, &model);
     const SolutionModel& m = model;
     Verdict v = verdict(m, robot.max_manipulations, robot.allow_last_push, &result.order);
-    if (options.settled_push && drop_unsettled_pushes(&model) > 0) {
+    Pads pads = pad_offsets(m.touch_x, m.touch_y);
+    if (options.settled_push &&
+        drop_unsettled_pushes(target, s, pads, robot.pad_cubits, &model) > 0) {
       const bool by_rules = v.with_push > kGraspable;
       v = verdict(m, robot.max_manipulations, robot.allow_last_push, &result.order);
       result.unsettled_push += by_rules && v.with_push <= kGraspable;
     }
-    Pads pads = pad_offsets(m.touch_x, m.touch_y);
     Failure f = classify(v, pads.cycle);
     if (f == Failure::none) {
       int64_t now = now_ns();
@@ -404,9 +405,10 @@ Census census(const Shape& target, const PartSet& parts, const Layout& layout,
     // Without the push allowed by the robot, the with-push figure is the no-push one.
     Verdict v = verdict(m, M, robot.allow_last_push, &local);
     // The stricter reading, a separate figure: only where some usable push does not settle.
-    Verdict settled = v;
-    if (drop_unsettled_pushes(&model) > 0) settled = verdict(m, M, robot.allow_last_push, &local);
     Pads pads = pad_offsets(m.touch_x, m.touch_y);
+    Verdict settled = v;
+    if (drop_unsettled_pushes(target, s, pads, robot.pad_cubits, &model) > 0)
+      settled = verdict(m, M, robot.allow_last_push, &local);
     const Failure f = classify(v, pads.cycle);
     std::lock_guard<std::mutex> lock(totals);
     ++c.fixed_solutions;

@@ -2,8 +2,7 @@
 #include "displaced_pose.h"
 
 #include <algorithm>
-#include <cstdint>
-#include <vector>
+#include <cmath>
 
 namespace somaplan::detail {
 
@@ -11,94 +10,130 @@ namespace {
 
 // Steps of the push checked: the displaced pose (0), then each sixteenth of a cubit on the way.
 constexpr int kSteps = 16;
+// Overlaps and hull sides thinner than this (cubits) hold nothing: round-off, not contact.
+constexpr double kEps = 1e-9;
 
 struct Point {
-  int64_t x = 0, y = 0;
+  double x = 0, y = 0;
 };
 
-int64_t cross(Point o, Point a, Point b) {
+double cross(Point o, Point a, Point b) {
   return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
 
-// Whether c is strictly inside the convex hull of pts (monotone chain; collinear points dropped).
+// Whether c is strictly inside the convex hull of pts (monotone chain).
 bool strictly_inside_hull(std::vector<Point> pts, Point c) {
   std::sort(pts.begin(), pts.end(),
             [](Point a, Point b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
-  pts.erase(std::unique(pts.begin(), pts.end(),
-                        [](Point a, Point b) { return a.x == b.x && a.y == b.y; }),
-            pts.end());
   if (pts.size() < 3) return false;
   std::vector<Point> hull(2 * pts.size());
   size_t k = 0;
   for (size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= kEps) --k;
     hull[k++] = pts[i];
   }
   for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(hull[k - 2], hull[k - 1], pts[i - 1]) <= 0) --k;
+    while (k >= t && cross(hull[k - 2], hull[k - 1], pts[i - 1]) <= kEps) --k;
     hull[k++] = pts[i - 1];
   }
   hull.resize(k - 1);
   if (hull.size() < 3) return false;
-  for (size_t i = 0; i < hull.size(); ++i)
-    if (cross(hull[i], hull[(i + 1) % hull.size()], c) <= 0) return false;
+  for (size_t i = 0; i < hull.size(); ++i) {
+    const Point a = hull[i], b = hull[(i + 1) % hull.size()];
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    if (cross(a, b, c) <= kEps * len) return false;
+  }
   return true;
 }
 
 }  // namespace
 
-bool push_settles(const Cells& final_cells, Cell shift, const std::function<bool(Cell)>& rests_on) {
-  const int64_t n = static_cast<int64_t>(final_cells.size());
+bool push_settles(const Cells& final_cells, Cell shift, double pad_x, double pad_y,
+                  const Supports& supports) {
+  const size_t n = final_cells.size();
   if (n == 0) return false;
-  // Units of 1/(2 n kSteps) cubit: every corner and the centre of the cubie centres are integers.
-  const int64_t unit = 2 * n * kSteps;
-  std::vector<bool> rests_start(n), rests_end(n);
-  int64_t sx = 0, sy = 0;  // sums of the displaced cells' coordinates
-  for (int64_t i = 0; i < n; ++i) {
-    const Cell f = final_cells[i];
-    rests_start[i] = rests_on(f + shift);
-    rests_end[i] = rests_on(f);
-    sx += f.x + shift.x;
-    sy += f.y + shift.y;
-  }
   std::vector<Point> corners;
   for (int k = 0; k < kSteps; ++k) {
     // At k/kSteps of the push each cubie has moved that far from its displaced cell toward its
     // final cell (shift is displaced minus final).
-    const int64_t mx = -2 * n * k * shift.x, my = -2 * n * k * shift.y;
-    const Point centre{2 * kSteps * sx + n * kSteps + mx, 2 * kSteps * sy + n * kSteps + my};
+    const double along = 1.0 - static_cast<double>(k) / kSteps;
+    const double ox = pad_x + along * shift.x, oy = pad_y + along * shift.y;
+    Point centre;
     corners.clear();
-    for (int64_t i = 0; i < n; ++i) {
-      const Cell f = final_cells[i];
-      const Cell d = f + shift;
-      const int64_t x0 = unit * d.x + mx, y0 = unit * d.y + my;  // the moving cubie's square
-      // The columns under it: where it started (d) and where it goes (f).
-      for (int end = 0; end < 2; ++end) {
-        if (!(end ? rests_end[i] : rests_start[i])) continue;
-        const Cell col = end ? f : d;
-        const int64_t lx = std::max(x0, unit * col.x),
-                      hx = std::min(x0 + unit, unit * col.x + unit);
-        const int64_t ly = std::max(y0, unit * col.y),
-                      hy = std::min(y0 + unit, unit * col.y + unit);
-        if (lx >= hx || ly >= hy) continue;  // touching along an edge holds nothing up
-        for (int64_t x : {lx, hx})
-          for (int64_t y : {ly, hy}) corners.push_back({x, y});
+    for (const Cell& f : final_cells) {
+      const Square q{f.x + ox, f.y + oy, f.x + ox + 1, f.y + oy + 1};
+      centre.x += (q.x0 + 0.5) / n;
+      centre.y += (q.y0 + 0.5) / n;
+      const int level = f.z - supports.table_z;
+      if (level < 0 || level >= static_cast<int>(supports.tops.size())) continue;
+      for (const Square& t : supports.tops[level]) {
+        const double x0 = std::max(q.x0, t.x0), x1 = std::min(q.x1, t.x1);
+        const double y0 = std::max(q.y0, t.y0), y1 = std::min(q.y1, t.y1);
+        if (x1 - x0 <= kEps || y1 - y0 <= kEps) continue;  // an edge holds nothing up
+        for (double x : {x0, x1})
+          for (double y : {y0, y1}) corners.push_back({x, y});
       }
     }
-    // No square rests: the part falls a cubit or more (beyond the drop allowance) and lands a
-    // layer too low for the push. Too few or too one-sided: it topples.
+    // Nothing under it: the part falls a cubit or more (beyond the drop allowance) and lands a
+    // layer too low for the push. Too little or too one-sided: it topples.
     if (!strictly_inside_hull(corners, centre)) return false;
   }
   return true;
 }
 
-int drop_unsettled_pushes(SolutionModel* m) {
+Supports supports_without(const Shape& target, const Solution& s, const Pads& pads,
+                          double pad_cubits, int pushed) {
+  const Box box = bounding_box(target.cells);
+  Supports out;
+  out.table_z = box.min.z;
+  out.tops.resize(box.max.z - box.min.z + 1);
+  // The table: wider than anything that can stand on it.
+  out.tops[0].push_back({box.min.x - 4.0, box.min.y - 4.0, box.max.x + 5.0, box.max.y + 5.0});
+  for (size_t q = 0; q < s.parts.size(); ++q) {
+    if (static_cast<int>(q) == pushed) continue;
+    const double dx = pads.x[q] * pad_cubits, dy = pads.y[q] * pad_cubits;
+    for (const Cell& c : s.parts[q].cells) {
+      const int level = c.z + 1 - out.table_z;
+      if (level >= static_cast<int>(out.tops.size())) continue;  // nothing stands above the top
+      out.tops[level].push_back({c.x + dx, c.y + dy, c.x + dx + 1, c.y + dy + 1});
+    }
+  }
+  return out;
+}
+
+int drop_unsettled_pushes(const Shape& target, const Solution& s, const Pads& pads,
+                          double pad_cubits, SolutionModel* m) {
+  if (pads.cycle) return 0;  // not assemblable anyway
   int dropped = 0;
-  for (PartEntry& e : m->parts) {
-    const auto unsettled = [](const PutOption& o) { return !o.settles; };
-    const auto at = std::remove_if(e.push.begin(), e.push.end(), unsettled);
-    dropped += static_cast<int>(e.push.end() - at);
-    e.push.erase(at, e.push.end());
+  for (int p = 0; p < m->n; ++p) {
+    PartEntry& e = m->parts[p];
+    const PartMask others = m->all & ~(PartMask{1} << p);
+    bool judged = false;
+    Supports supports;
+    int settles[2][2] = {{-1, -1}, {-1, -1}};  // by finger axis and push sign: 0 no, 1 yes
+    std::vector<PutOption> kept;
+    for (const PutOption& o : e.push) {
+      if ((o.fingers | o.gripper) & others) {  // never usable: leave it
+        kept.push_back(o);
+        continue;
+      }
+      if (!judged) {
+        supports = supports_without(target, s, pads, pad_cubits, p);
+        judged = true;
+      }
+      const bool along_x = o.grasp.axis == FingerAxis::x;
+      int& verdict = settles[along_x ? 0 : 1][o.push > 0 ? 1 : 0];
+      if (verdict < 0) {
+        const Cell shift = along_x ? Cell{o.push, 0, 0} : Cell{0, o.push, 0};
+        verdict = push_settles(s.parts[p].cells, shift, pads.x[p] * pad_cubits,
+                               pads.y[p] * pad_cubits, supports);
+      }
+      if (verdict)
+        kept.push_back(o);
+      else
+        ++dropped;
+    }
+    if (judged) e.push.swap(kept);
   }
   return dropped;
 }

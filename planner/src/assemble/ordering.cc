@@ -6,7 +6,6 @@
 #include <chrono>
 #include <unordered_map>
 
-#include "displaced_pose.h"
 #include "somaplan/core/errors.h"
 
 namespace somaplan::detail {
@@ -269,12 +268,6 @@ void build_model(const Shape& target, const PartSet& parts, const Solution& solu
         }
         int q = owner.at(g + shift + shift);
         if (q >= 0 && q != p) po.fingers |= bit(q);
-        if (!((po.fingers | po.gripper) & (m.all & ~bit(p))))  // usable once all others are in
-          po.settles = push_settles(f, shift, [&](Cell c) {
-            if (c.z == table_z) return true;
-            const int below = owner.at(c - kUp);
-            return below >= 0 && below != p;
-          });
         e.push.push_back(po);
       }
     }

@@ -43,9 +43,6 @@ struct PutOption {
   PartMask fingers = 0;  // 4.3: parts in the finger cells (push: also in or above the
                          // displaced cells, and in the far finger cell)
   PartMask gripper = 0;  // 4.4: parts with a cubie higher than the gripped cubie
-  // Push only: released at the displaced pose with every other part in, the part rests there,
-  // stable, all the way in (displaced_pose.h). Worked out only where the grasp is valid then.
-  bool settles = true;
 };
 
 struct PartEntry {
