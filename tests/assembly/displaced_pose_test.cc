@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "assemble/displaced_pose.h"
@@ -67,37 +68,44 @@ TEST(DisplacedPose, ThePadsMoveWhatItRestsOn) {
 }
 
 // RULES.md 6 on the supported squares, with doubles and no shared code: an independent judge of a
-// plan's displaced pose (the same test as tests/sim/all_figures_test.cc uses).
+// plan's displaced pose (t = 0 of the push), every part where it stands (its pads).
 bool displaced_pose_stable(const Plan& plan) {
   const Step& last = plan.steps.back();
   if (!last.push) return true;
-  std::set<Cell> a;
-  for (size_t i = 0; i + 1 < plan.steps.size(); ++i)
-    a.insert(plan.steps[i].final_cells.begin(), plan.steps[i].final_cells.end());
-  double cx = 0, cy = 0;
-  std::vector<std::pair<double, double>> squares;
+  const double pad = plan.robot.pad_cubits;
+  const double px = last.pad_x * pad, py = last.pad_y * pad;
   const Cells& d = last.push->displaced;
+  double cx = 0, cy = 0;
+  std::vector<std::pair<double, double>> pts;  // corners of the contact rectangles
+  auto clip = [&](double x0, double y0, double ex0, double ey0) {
+    const double lx = std::max(x0, ex0), hx = std::min(x0, ex0) + 1;
+    const double ly = std::max(y0, ey0), hy = std::min(y0, ey0) + 1;
+    if (hx - lx <= 1e-9 || hy - ly <= 1e-9) return;
+    for (double x : {lx, hx})
+      for (double y : {ly, hy}) pts.emplace_back(x, y);
+  };
   for (const Cell& c : d) {
-    cx += (c.x + 0.5) / d.size();
-    cy += (c.y + 0.5) / d.size();
-    if (c.z == 0 || a.count({c.x, c.y, c.z - 1})) squares.emplace_back(c.x, c.y);
+    cx += (c.x + px + 0.5) / d.size();
+    cy += (c.y + py + 0.5) / d.size();
+    if (c.z == 0) clip(c.x + px, c.y + py, c.x + px, c.y + py);
+    for (size_t i = 0; i + 1 < plan.steps.size(); ++i)
+      for (const Cell& e : plan.steps[i].final_cells)
+        if (e.z == c.z - 1)
+          clip(c.x + px, c.y + py, e.x + plan.steps[i].pad_x * pad,
+               e.y + plan.steps[i].pad_y * pad);
   }
-  if (squares.empty()) return false;
-  // Every half-plane through two square corners with all corners on one side must have the
-  // centre strictly on that side (the hull, without building it).
-  std::vector<std::pair<double, double>> pts;
-  for (auto [x, y] : squares)
-    for (double dx : {0.0, 1.0})
-      for (double dy : {0.0, 1.0}) pts.emplace_back(x + dx, y + dy);
+  if (pts.size() < 3) return false;
+  // Every line through two corners with all corners on one side must have the centre strictly
+  // on that side (the hull, without building it).
   for (const auto& p : pts)
     for (const auto& q : pts) {
-      if (p == q) continue;
+      if (std::hypot(q.first - p.first, q.second - p.second) < 1e-9) continue;
       auto side = [&](double x, double y) {
         return (q.first - p.first) * (y - p.second) - (q.second - p.second) * (x - p.first);
       };
       bool all_left = true;
-      for (const auto& r : pts) all_left = all_left && side(r.first, r.second) >= -1e-12;
-      if (all_left && side(cx, cy) <= 1e-12) return false;
+      for (const auto& r : pts) all_left = all_left && side(r.first, r.second) >= -1e-9;
+      if (all_left && side(cx, cy) <= 1e-9) return false;
     }
   return true;
 }
@@ -107,6 +115,7 @@ TEST(DisplacedPose, EveryCubePlanPushesOnlyWhereThePartSettles) {
   PlanOptions o;
   o.boredom = false;
   o.best_k = 5000;
+  o.padded_clearance = false;  // this reading alone
   const PlanResult strict = plan_assembly(find_figure("cube")->shape, parts, default_layout(parts),
                                           RobotSettings{}, o, nullptr);
   o.settled_push = false;
@@ -143,6 +152,7 @@ TEST(DisplacedPose, CensusKeepsRulesFiguresAndAddsTheSettledOnes) {
   PlanOptions o;
   o.boredom = false;
   o.best_k = 5000;
+  o.padded_clearance = false;  // the census judges the settled push alone
   const PlanResult strict =
       plan_assembly(cube, parts, default_layout(parts), RobotSettings{}, o, nullptr);
   EXPECT_EQ(strict.plans.size(), c.assemblable_settled_push[2]);

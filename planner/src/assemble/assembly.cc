@@ -17,6 +17,7 @@
 
 #include "displaced_pose.h"
 #include "ordering.h"
+#include "padded_clearance.h"
 #include "pads.h"
 #include "regrasp.h"
 #include "somaplan/check/check.h"
@@ -268,6 +269,11 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
     const SolutionModel& m = model;
     Verdict v = verdict(m, robot.max_manipulations, robot.allow_last_push, &result.order);
     Pads pads = pad_offsets(m.touch_x, m.touch_y);
+    if (options.padded_clearance && add_padded_conflicts(s, pads, robot.pad_cubits, &model) > 0) {
+      const bool by_rules = v.with_push > kGraspable;
+      v = verdict(m, robot.max_manipulations, robot.allow_last_push, &result.order);
+      result.padded_conflict += by_rules && v.with_push <= kGraspable;
+    }
     if (options.settled_push &&
         drop_unsettled_pushes(target, s, pads, robot.pad_cubits, &model) > 0) {
       const bool by_rules = v.with_push > kGraspable;

@@ -32,6 +32,10 @@ struct PlanOptions {
   // push is used only where, released at the displaced pose, the part rests there and stays
   // stable all the way in. false: RULES.md 4 alone (support not required there).
   bool settled_push = true;
+  // Stricter than RULES.md 3-4 and 7 (planner/src/assemble/padded_clearance.h): a put is valid
+  // only where, with every part at its pads, it meets no part face to face without a pad and no
+  // neighbour reaches into a finger cell. false: RULES.md alone.
+  bool padded_clearance = true;
 };
 
 // What the ordering searches did and what each rule saved (ordering.h explains each).
@@ -117,6 +121,8 @@ struct PlanResult {
   // Solutions assemblable by RULES.md alone but only with a push that does not settle, refused
   // under PlanOptions::settled_push (counted in failures by the furthest rule they then fail).
   uint64_t unsettled_push = 0;
+  // Solutions assemblable by RULES.md alone but refused under PlanOptions::padded_clearance.
+  uint64_t padded_conflict = 0;
   std::string last_rejection;
 };
 
