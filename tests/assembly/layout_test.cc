@@ -4,8 +4,8 @@
 #include <algorithm>
 
 #include "somaplan/core/errors.h"
-#include "somaplan/geometry/robot.h"
 #include "somaplan/input/library.h"
+#include "somaplan/geometry/robot.h"
 
 namespace somaplan {
 namespace {
