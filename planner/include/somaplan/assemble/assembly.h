@@ -36,6 +36,14 @@ struct PlanOptions {
   // Threads the search runs on: the solver's and, on the same threads, every solution's
   // ordering, grasp, regrasp and pad stages and the plan check.
   int threads = 2;
+  // A reading stricter than RULES.md 4 (planner/src/assemble/displaced_pose.h): the last part's
+  // push is used only where, released at the displaced pose, the part rests there and stays
+  // stable all the way in. false: RULES.md 4 alone (support not required there).
+  bool settled_push = true;
+  // Stricter than RULES.md 3-4 and 7 (planner/src/assemble/padded_clearance.h): a put is valid
+  // only where, with every part at its pads, it meets no part face to face without a pad and no
+  // neighbour reaches into a finger cell. false: RULES.md alone.
+  bool padded_clearance = true;
 };
 
 // The tie-break of the ranking above, part of a plan's identity: for each target cell in sorted
@@ -115,6 +123,10 @@ struct Census {
   uint64_t put_graspable_with_push = 0;  // ... allowing the last-part push
   uint64_t pad_cycle = 0;
   std::vector<uint64_t> assemblable;  // [m] = assemblable with at most m manipulations/part
+  // The same two figures where the push must also settle (PlanOptions::settled_push): not
+  // RULES.md 8's figures, a stricter reading beside them.
+  uint64_t put_graspable_settled_push = 0;
+  std::vector<uint64_t> assemblable_settled_push;
   std::vector<uint64_t> failures;     // indexed by Failure
   uint64_t nodes = 0;                 // ordering search nodes
   double seconds = 0;
@@ -150,6 +162,11 @@ struct PlanResult {
   bool complete = false;
   uint64_t plans_rejected = 0;  // plans check_plan refused (a planner bug if ever non-zero)
   uint64_t wrist_refused = 0;   // plans whose motions leave the wrist's roll range (wrist.h)
+  // Solutions assemblable by RULES.md alone but only with a push that does not settle, refused
+  // under PlanOptions::settled_push (counted in failures by the furthest rule they then fail).
+  uint64_t unsettled_push = 0;
+  // Solutions assemblable by RULES.md alone but refused under PlanOptions::padded_clearance.
+  uint64_t padded_conflict = 0;
   std::string last_rejection;
 };
 
