@@ -8,6 +8,13 @@
 add_library(somaplan_sha256 STATIC src/sha256.cc)
 target_include_directories(somaplan_sha256 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
+# What a stored plan was planned for (robot, layout, part set, settings hash): the daemon lists and
+# filters a shape's plans by it, and somaplan-client computes the same robot hash from --robot.
+add_library(somaplan_planned_for STATIC src/planned_for.cc)
+target_include_directories(somaplan_planned_for PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(somaplan_planned_for PUBLIC somaplan_sha256 somaplan_planner
+                                                  nlohmann_json::nlohmann_json)
+
 # docs/openapi.json, built in: the daemon serves the very file the tests check it against.
 set(SOMAPLAN_OPENAPI_FILE ${CMAKE_SOURCE_DIR}/docs/openapi.json)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SOMAPLAN_OPENAPI_FILE})
@@ -18,5 +25,5 @@ add_library(somaplan_api STATIC ${CMAKE_CURRENT_BINARY_DIR}/openapi_text.cc src/
                                 src/ranges.cc src/routes.cc src/static_files.cc
                                 src/views.cc)
 target_include_directories(somaplan_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(somaplan_api PUBLIC somaplan_sha256 somaplan_planner somaplan_storage
+target_link_libraries(somaplan_api PUBLIC somaplan_sha256 somaplan_planned_for somaplan_planner somaplan_storage
                                           nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <utility>
 
 #include "somaplan/api/error.h"
 
@@ -37,6 +38,49 @@ int64_t page_cursor(const Request& req) {
 
 json next_cursor(int64_t last_seq, size_t got, int limit) {
   return got == static_cast<size_t>(limit) ? json(std::to_string(last_seq)) : json(nullptr);
+}
+
+PlanFilter plan_filter(const Request& req) {
+  PlanFilter f;
+  auto get = [&](const char* name) -> const std::string* {
+    auto it = req.query.find(name);
+    return it == req.query.end() ? nullptr : &it->second;
+  };
+  for (auto [name, field] :
+       {std::pair{"settings_hash", &f.settings_hash}, std::pair{"robot_hash", &f.robot_hash}})
+    if (const std::string* v = get(name)) {
+      if (!is_shape_hash(*v))  // the same form: a SHA-256 in lower-case hex
+        throw ApiError(400, "bad_query",
+                       std::string(name) +
+                           " must be 64 lower-case hex digits (a SHA-256, as "
+                           "planned_for." +
+                           name + " lists it)",
+                       {{"where", name}});
+      *field = *v;
+    }
+  if (const std::string* v = get("cubit_mm")) {
+    char* end = nullptr;
+    errno = 0;
+    const double mm = std::strtod(v->c_str(), &end);
+    if (v->empty() || *end != '\0' || errno == ERANGE || !(mm > 0))
+      throw ApiError(400, "bad_query", "cubit_mm must be a positive number of millimetres",
+                     {{"where", "cubit_mm"}});
+    f.cubit_mm = mm;
+  }
+  if (const std::string* v = get("puzzle")) {
+    if (v->empty())
+      throw ApiError(400, "bad_query",
+                     "puzzle must name a library puzzle (GET /v1/figures), or be \"none\"",
+                     {{"where", "puzzle"}});
+    f.puzzle = *v;
+  }
+  if (const std::string* v = get("presentations")) {
+    if (*v != "defaults" && *v != "job" && *v != "advice")
+      throw ApiError(400, "bad_query", "presentations must be \"defaults\", \"job\" or \"advice\"",
+                     {{"where", "presentations"}});
+    f.presentations = *v;
+  }
+  return f;
 }
 
 bool is_hex_id(const std::string& s, const char* prefix) {

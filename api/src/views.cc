@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <ctime>
 
+#include "somaplan/api/planned_for.h"
 #include "somaplan/geometry/robot.h"
 #include "somaplan/input/io.h"
 #include "somaplan/input/library.h"
@@ -32,27 +33,6 @@ json time_or_null(double t) {
   return t > 0 ? json(iso_time(t)) : json(nullptr);
 }
 
-// The robot settings that decide most verdicts (RULES.md 4 and 5), in a few words.
-std::string robot_brief(const json& r) {
-  if (!r.is_object()) return "";
-  std::string s;
-  const int m = r.value("max_manipulations", -1);
-  if (m == 0)
-    s = "no regrasp";
-  else if (m > 0)
-    s = "at most " + std::to_string(m) + (m == 1 ? " regrasp" : " regrasps") + " per part";
-  s += r.value("allow_tilt", true) ? ", tilt" : ", no tilt";
-  s += r.value("allow_last_push", true) ? ", last part may be pushed" : ", no push";
-  return s;
-}
-
-// The library puzzle whose parts these are (the parts as stored with the job), else "".
-std::string puzzle_of(const json& parts) {
-  for (const Puzzle& p : puzzles())
-    if (parts_to_json(p.parts) == parts) return p.name;
-  return "";
-}
-
 // The request of a job in brief (docs/api.md, "request"): with detail, the target's cells and
 // whether the layout is the default one.
 // A stored request the worker cannot read (the job then ends failed, bad_stored_request) has
@@ -67,7 +47,7 @@ json request_brief(const std::string& request_json, bool detail) {
     if (detail) target["cells"] = cells;
     json names = json::array();
     for (const auto& p : req.value("parts", json::array())) names.push_back(p.value("name", ""));
-    const std::string puzzle = puzzle_of(req.value("parts", json::array()));
+    const std::string puzzle = puzzle_of_parts(req.value("parts", json::array()));
     json locations = json::array();
     for (const auto& p : req.value("layout", json::array()))
       locations.push_back(p.value("location", ""));
@@ -233,6 +213,8 @@ json plan_summary(const storage::PlanRecord& p) {
             {"links", {{"self", "/v1/plans/" + p.id}, {"val2", "/v1/plans/" + p.id + "/val2"}}}};
   const json plan = json::parse(p.plan_json, nullptr, false);
   v["stats"] = plan.is_object() && plan.contains("stats") ? plan["stats"] : json(nullptr);
+  // What the plan was made for (issue 12 item 11): a lab takes only its own cell's programs.
+  v["planned_for"] = planned_for(plan);
   return v;
 }
 

@@ -294,17 +294,29 @@ std::string checked_shape_hash(const Params& p) {
   return h;
 }
 
+// ?settings_hash= etc. (planned_for.h) narrow the list to one cell's plans. The store pages by
+// insertion order, so a filtered page reads on through the shape's plans until it has `limit`
+// matches or none are left; next_cursor is the last plan read.
 Response shape_plans(Ctx& c, const Request& req, const Params& p) {
   const std::string h = checked_shape_hash(p);
   const int limit = page_limit(req);
-  const auto plans = c.engine.store().plans_of_shape(h, page_cursor(req), limit);
+  const PlanFilter filter = plan_filter(req);
+  int64_t cursor = page_cursor(req);
   json list = json::array();
-  for (const auto& plan : plans) list.push_back(plan_summary(plan));
-  return json_response(
-      200,
-      {{"shape_hash", h},
-       {"plans", list},
-       {"next_cursor", next_cursor(plans.empty() ? 0 : plans.back().seq, plans.size(), limit)}});
+  for (bool more = true; more && list.size() < static_cast<size_t>(limit);) {
+    const auto plans = c.engine.store().plans_of_shape(h, cursor, limit);
+    more = plans.size() == static_cast<size_t>(limit);
+    for (const auto& plan : plans) {
+      cursor = plan.seq;
+      json summary = plan_summary(plan);
+      if (!plan_matches(filter, summary["planned_for"])) continue;
+      list.push_back(std::move(summary));
+      if (list.size() == static_cast<size_t>(limit)) break;
+    }
+  }
+  return json_response(200, {{"shape_hash", h},
+                             {"plans", list},
+                             {"next_cursor", next_cursor(cursor, list.size(), limit)}});
 }
 
 Response shape_solutions(Ctx& c, const Request& req, const Params& p) {

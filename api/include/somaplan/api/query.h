@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "somaplan/api/http.h"
+#include "somaplan/api/planned_for.h"
 
 namespace somaplan::api {
 
@@ -23,6 +24,11 @@ int64_t page_cursor(const Request& req);
 
 // The next page's cursor when this page was full, else null (the last page).
 nlohmann::json next_cursor(int64_t last_seq, size_t got, int limit);
+
+// The filter of GET /v1/shapes/{hash}/plans: ?settings_hash= and ?robot_hash= (64 lower-case
+// hex digits), ?cubit_mm= (a positive number), ?puzzle= (a library puzzle's name, or "none"),
+// ?presentations= ("defaults", "job" or "advice"). Absent ones are empty.
+PlanFilter plan_filter(const Request& req);
 
 // A job or plan id: prefix ("j_", "p_") and 16 lower-case hex digits.
 bool is_hex_id(const std::string& s, const char* prefix);

@@ -32,7 +32,8 @@ nlohmann::json library_view();
 // non-object.
 std::string no_plan_reason(const nlohmann::json& outcome);
 
-// A plan in a list: ids, rank, links, and the plan's own stats.
+// A plan in a list: ids, rank, links, the plan's own stats and what it was planned for
+// (planned_for.h: settings hash, robot, layout, part set).
 nlohmann::json plan_summary(const storage::PlanRecord& p);
 
 // A JSON answer (invalid UTF-8 in strings replaced, never thrown on).
