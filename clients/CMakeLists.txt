@@ -13,8 +13,8 @@ target_link_libraries(somaplan_link PUBLIC somaplan_planner)
 # Fetching from somaplan-daemon over HTTP (Boost.Beast) with SHA-256 verification.
 add_library(somaplan_fetch STATIC client/http.cc client/fetch.cc)
 target_include_directories(somaplan_fetch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(somaplan_fetch PUBLIC somaplan_planner somaplan_sha256 Boost::headers
-                                             Threads::Threads)
+target_link_libraries(somaplan_fetch PUBLIC somaplan_planner somaplan_sha256 somaplan_planned_for
+                                             Boost::headers Threads::Threads)
 
 add_executable(somaplan-client client/main.cc)
 target_link_libraries(somaplan-client PRIVATE somaplan_link somaplan_fetch)

@@ -1,7 +1,11 @@
 #include "client/fetch.h"
 
 #include <cctype>
+#include <cstdio>
+#include <map>
+#include <set>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -125,15 +129,114 @@ std::string job_state(const json& j) {
   return "";
 }
 
+std::string query_of(const api::PlanFilter& cell) {
+  std::string q;
+  if (!cell.settings_hash.empty()) q += "&settings_hash=" + cell.settings_hash;
+  if (!cell.robot_hash.empty()) q += "&robot_hash=" + cell.robot_hash;
+  if (cell.cubit_mm) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", *cell.cubit_mm);
+    q += std::string("&cubit_mm=") + buf;
+  }
+  return q;
+}
+
+// Every plan of the shape the daemon lists for this query (following next_cursor).
+std::vector<json> shape_plans(const FetchRequest& req, const std::string& query) {
+  std::vector<json> out;
+  std::string cursor;
+  for (int page = 0; page < 1000; ++page) {
+    const std::string target = "/v1/shapes/" + req.id + "/plans?limit=500" + query +
+                               (cursor.empty() ? "" : "&cursor=" + cursor);
+    const json j = get_json(req, target);
+    if (!j.is_object() || !j.contains("plans") || !j["plans"].is_array())
+      throw FetchError("GET " + target + " did not answer a list of plans");
+    for (const json& p : j["plans"]) out.push_back(p);
+    if (!j.contains("next_cursor") || !j["next_cursor"].is_string()) break;
+    cursor = j["next_cursor"].get<std::string>();
+  }
+  return out;
+}
+
+// One line per settings hash: what it was planned for and how many plans.
+std::string choices_of(const std::vector<json>& plans) {
+  std::map<std::string, std::pair<std::string, int>> by_hash;  // hash -> (words, plans)
+  for (const json& p : plans) {
+    const json pf = p.value("planned_for", json(nullptr));
+    const std::string hash = pf.is_object() ? pf.value("settings_hash", "?") : "?";
+    auto& [words, n] = by_hash[hash];
+    if (words.empty() && pf.is_object()) {
+      const json parts = pf.value("parts", json::object());
+      const json puzzle = parts.value("puzzle", json(nullptr));
+      words = pf.value("robot_brief", "") + "; parts " +
+              (puzzle.is_string() ? puzzle.get<std::string>()
+                                  : std::to_string(parts.value("count", 0)) + " of their own") +
+              "; layout " + pf.value("layout", json::object()).value("origin", "?");
+    }
+    ++n;
+  }
+  std::string out;
+  for (const auto& [hash, what] : by_hash)
+    out += "\n  --settings-hash " + hash + "  (" +
+           (what.first.empty() ? "not readable" : what.first) + "; " + std::to_string(what.second) +
+           (what.second == 1 ? " plan)" : " plans)");
+  return out;
+}
+
+// By shape: the best plan (lowest rank) of the one settings hash the cell's filter leaves.
+std::string plan_of_shape(const FetchRequest& req,
+                          const std::function<void(const std::string&)>& note) {
+  if (req.cell.empty())
+    throw FetchError(
+        "--shape needs the settings of the cell the program is for: --robot FILE, "
+        "--cubit-mm MM or --settings-hash HASH (the daemon keeps a shape's plans "
+        "for every cell it was planned for; GET /v1/shapes/" +
+        req.id + "/plans lists them with their planned_for)");
+  const std::vector<json> plans = shape_plans(req, query_of(req.cell));
+  if (plans.empty()) {
+    const std::vector<json> all = shape_plans(req, "");
+    if (all.empty()) throw FetchError("the daemon knows no plan for shape " + req.id);
+    throw FetchError("the daemon has no plan of shape " + req.id + " for " +
+                     describe_cell(req.cell) + "; it has plans for:" + choices_of(all));
+  }
+  std::set<std::string> hashes;
+  for (const json& p : plans) {
+    const json pf = p.value("planned_for", json(nullptr));
+    hashes.insert(pf.is_object() ? pf.value("settings_hash", "?") : "?");
+  }
+  if (hashes.size() > 1)
+    throw FetchError("shape " + req.id + " has plans for " + std::to_string(hashes.size()) +
+                     " different settings that match " + describe_cell(req.cell) +
+                     ", so which program is meant is ambiguous; choose one:" + choices_of(plans));
+  const json* best = nullptr;
+  for (const json& p : plans)
+    if (!best || p.value("rank", 0) < best->value("rank", 0)) best = &p;
+  const std::string id = id_of(*best);
+  if (id.empty())
+    throw FetchError("the daemon listed a plan of shape " + req.id + " without an id");
+  if (note)
+    note("shape " + req.id + ": plan " + id + " for settings hash " + *hashes.begin() + " (" +
+         std::to_string(plans.size()) + (plans.size() == 1 ? " plan" : " plans") +
+         " for this cell)");
+  return id;
+}
+
+// By job or plan with the cell given: the plan's own planned_for must match it.
+void check_plan_cell(const FetchRequest& req, const std::string& plan_id) {
+  if (req.cell.empty() || req.by == FetchBy::shape) return;
+  const json pf = api::planned_for(get_json(req, "/v1/plans/" + plan_id));
+  if (!api::plan_matches(req.cell, pf))
+    throw FetchError("plan " + plan_id + " was planned for " +
+                     (pf.is_object() ? pf.value("robot_brief", "") + " (settings hash " +
+                                           pf.value("settings_hash", "") + ")"
+                                     : std::string("settings the client cannot read")) +
+                     ", not for " + describe_cell(req.cell));
+}
+
 std::string resolve_plan_id(const FetchRequest& req,
                             const std::function<void(const std::string&)>& note) {
   if (req.by == FetchBy::plan) return req.id;
-  if (req.by == FetchBy::shape) {
-    const std::string target = "/v1/shapes/" + req.id + "/plans";
-    std::string id = first_plan_id(get_json(req, target));
-    if (id.empty()) throw FetchError("the daemon knows no plan for shape " + req.id);
-    return id;
-  }
+  if (req.by == FetchBy::shape) return plan_of_shape(req, note);
   const std::string target = "/v1/jobs/" + req.id;
   const auto deadline = std::chrono::steady_clock::now() + req.wait;
   std::string last;
@@ -161,6 +264,19 @@ std::string resolve_plan_id(const FetchRequest& req,
 
 }  // namespace
 
+std::string describe_cell(const api::PlanFilter& cell) {
+  std::string out;
+  auto add = [&](const std::string& s) { out += (out.empty() ? "" : ", ") + s; };
+  if (cell.cubit_mm) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "cubit %g mm", *cell.cubit_mm);
+    add(buf);
+  }
+  if (!cell.robot_hash.empty()) add("robot hash " + cell.robot_hash);
+  if (!cell.settings_hash.empty()) add("settings hash " + cell.settings_hash);
+  return out.empty() ? "any cell" : out;
+}
+
 std::optional<Digest> response_digest(const HttpResponse& r) {
   if (std::string v = trim(r.header("x-content-sha256")); !v.empty())
     return Digest{"X-Content-SHA256", lower(v)};
@@ -186,6 +302,7 @@ std::optional<Digest> response_digest(const HttpResponse& r) {
 Fetched fetch_val2(const FetchRequest& req, const std::function<void(const std::string&)>& note) {
   Fetched out;
   out.plan_id = resolve_plan_id(req, note);
+  check_plan_cell(req, out.plan_id);
   const std::string target =
       "/v1/plans/" + out.plan_id + "/val2" + (req.module ? "?format=module" : "");
   HttpResponse r = http_request(req.server, "GET", target, req.token);

@@ -19,6 +19,7 @@
 #include <string_view>
 
 #include "client/http.h"
+#include "somaplan/api/planned_for.h"
 
 namespace somaplan::client {
 
@@ -32,6 +33,11 @@ struct FetchRequest {
   bool module = true;  // ?format=module (the .V2 module) or the plain text
   bool require_digest = false;
   std::chrono::milliseconds wait{0};  // for a job: how long to wait for it to finish
+  // The cell the program is for (--robot, --cubit-mm, --settings-hash). A shape's plans span
+  // every cell it was planned for, so by shape this is required and sent as the list's filter,
+  // and an answer that still holds more than one settings hash is refused, naming them. By job
+  // or plan, when given, the plan's own planned_for must match it.
+  api::PlanFilter cell;
 };
 
 struct Fetched {
@@ -53,8 +59,12 @@ struct Digest {
 };
 std::optional<Digest> response_digest(const HttpResponse& response);
 
+// The cell in words for messages: "cubit 25 mm, robot hash 1f2e..., settings hash 9a8b...".
+std::string describe_cell(const api::PlanFilter& cell);
+
 // Resolves job / shape to a plan id, fetches the program, verifies the digest. Throws
-// FetchError (HTTP status, JSON without a plan, digest mismatch) or HttpError.
+// FetchError (HTTP status, JSON without a plan, no plan or more than one settings hash for the
+// cell, a plan made for another cell, digest mismatch) or HttpError.
 Fetched fetch_val2(const FetchRequest& request,
                    const std::function<void(const std::string&)>& note);
 

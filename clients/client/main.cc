@@ -4,11 +4,14 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "client/fetch.h"
 #include "client/http.h"
@@ -17,6 +20,7 @@
 #include "link/serial.h"
 #include "link/tcp.h"
 #include "link/terminal.h"
+#include "somaplan/api/planned_for.h"
 #include "somaplan/core/errors.h"
 #include "somaplan/core/options.h"
 #include "somaplan/version.h"
@@ -34,6 +38,13 @@ source (one):
   --server URL        daemon address, e.g. http://127.0.0.1:8420 (default $SOMAPLAN_SERVER)
   --token TOKEN       bearer token (default $SOMAPLAN_TOKEN)
   --wait SECONDS      for --job: wait this long for the job to finish (default 0)
+
+the cell the program is for (--shape needs one; with --job/--plan the plan must match):
+  --robot FILE        the cell's robot settings: a JSON object as a job's "robot" member
+                      (or a job request holding one); missing settings are RULES.md's defaults
+  --cubit-mm MM       the cell's cubit
+  --settings-hash H   a settings_hash from GET /v1/shapes/HASH/plans (robot, parts and layout)
+  A shape planned for more than one settings hash that all match is refused, naming them.
   --text              fetch/save the plain program text instead of the .V2 module
   --require-digest    refuse a response without a SHA-256 content digest
   --out FILE          save the program
@@ -60,6 +71,7 @@ struct Options {
   std::string id, file, out;
   bool text = false, require_digest = false;
   double wait_s = 0;
+  somaplan::api::PlanFilter cell;
   std::string device, tcp;
   lk::SerialSettings serial;
   bool execute = false, quiet = false;
@@ -67,6 +79,35 @@ struct Options {
   int retries = 2;
   int timeout_ms = 5000, execute_timeout_ms = 60000;
 };
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw somaplan::InputError("unreadable", path, "cannot read the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// --robot FILE: the robot settings' hash (planned_for.h), as the daemon lists it per plan.
+std::string robot_hash_of_file(const std::string& option, const std::string& path) {
+  const nlohmann::json j = nlohmann::json::parse(read_file(path), nullptr, false);
+  if (!j.is_object())
+    throw somaplan::InputError("bad_option", option, path + " is not a JSON object");
+  try {
+    return somaplan::api::robot_hash(j.contains("robot") ? j["robot"] : j);
+  } catch (const somaplan::InputError& e) {
+    throw somaplan::InputError("bad_option", option, path + ": " + e.what());
+  }
+}
+
+double parse_cubit(const std::string& option, const std::string& text) {
+  char* end = nullptr;
+  const double mm = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(mm > 0) || !std::isfinite(mm))
+    throw somaplan::InputError("bad_option", option,
+                               "'" + text + "' is not a positive number of millimetres");
+  return mm;
+}
 
 Options parse_options(int argc, char** argv) {
   Options o;
@@ -106,7 +147,18 @@ Options parse_options(int argc, char** argv) {
       ++sources;
     } else if (a == "--wait")
       o.wait_s = static_cast<double>(somaplan::parse_integer_option(a, value(), 0, 86400));
-    else if (a == "--text")
+    else if (a == "--robot")
+      o.cell.robot_hash = robot_hash_of_file(a, value());
+    else if (a == "--cubit-mm")
+      o.cell.cubit_mm = parse_cubit(a, value());
+    else if (a == "--settings-hash") {
+      o.cell.settings_hash = value();
+      if (o.cell.settings_hash.size() != 64 ||
+          o.cell.settings_hash.find_first_not_of("0123456789abcdef") != std::string::npos)
+        throw somaplan::InputError(
+            "bad_option", a,
+            "'" + o.cell.settings_hash + "' is not a settings hash (64 lower-case hex digits)");
+    } else if (a == "--text")
       o.text = true;
     else if (a == "--require-digest")
       o.require_digest = true;
@@ -142,6 +194,10 @@ Options parse_options(int argc, char** argv) {
   if (sources != 1)
     throw somaplan::InputError("bad_usage", "",
                                "give exactly one of --job, --plan, --shape or --file");
+  if (!o.file.empty() && !o.cell.empty())
+    throw somaplan::InputError("bad_usage", "--file",
+                               "a --file is loaded as it is; --robot, --cubit-mm and "
+                               "--settings-hash choose among the daemon's plans");
   if (!o.device.empty() && !o.tcp.empty())
     throw somaplan::InputError("bad_usage", "", "give --device or --tcp, not both");
   if (o.file.empty() && o.server.empty())
@@ -190,14 +246,6 @@ struct Progress {
   }
 };
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw somaplan::InputError("unreadable", path, "cannot read the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 int run(const Options& o) {
   const bool streaming = !o.device.empty() || !o.tcp.empty();
   std::string module_text;
@@ -211,6 +259,7 @@ int run(const Options& o) {
     req.by = o.by;
     req.id = o.id;
     req.require_digest = o.require_digest;
+    req.cell = o.cell;
     req.wait = std::chrono::milliseconds(static_cast<long>(o.wait_s * 1000));
     try {
       req.module = !o.text;
