@@ -186,7 +186,7 @@ class Session : public std::enable_shared_from_this<Session> {
   };
 
   void answer(api::Response resp, Reply how) {
-    if (resp.poll) {  // a long poll (GET /v1/jobs/{id}?wait=S): look again on a timer
+    if (resp.poll) {            // a long poll (GET /v1/jobs/{id}?wait=S): look again on a timer
       stream_.expires_never();  // the poll's own deadline bounds the wait
       poll_until_ = std::chrono::steady_clock::now() + seconds(resp.poll_for_s);
       poll_ = std::move(resp.poll);
@@ -199,15 +199,22 @@ class Session : public std::enable_shared_from_this<Session> {
     write(std::move(resp), how.keep_alive, how.version, how.head);
   }
 
+  // Each look reads the store, so it runs on the handler pool like any answer (a read that
+  // waits for a database lock must not hold the I/O thread); the timer and the write stay here.
   void wait_poll(bool keep_alive, unsigned version, bool head) {
     timer_.expires_after(std::chrono::milliseconds(100));
     timer_.async_wait([self = shared_from_this(), keep_alive, version, head](beast::error_code ec) {
       if (ec) return self->close();
       const bool last = std::chrono::steady_clock::now() >= self->poll_until_;
-      api::Response out;
-      if (!self->poll_(last, out)) return self->wait_poll(keep_alive, version, head);
-      self->poll_ = nullptr;
-      self->write(std::move(out), keep_alive, version, head);
+      asio::post(self->handlers_.pool, [self, last, keep_alive, version, head] {
+        auto out = std::make_shared<api::Response>();
+        const bool done = self->poll_(last, *out);
+        asio::post(self->stream_.get_executor(), [self, done, out, keep_alive, version, head] {
+          if (!done) return self->wait_poll(keep_alive, version, head);
+          self->poll_ = nullptr;
+          self->write(std::move(*out), keep_alive, version, head);
+        });
+      });
     });
   }
 
