@@ -5,6 +5,7 @@
 #include "somaplan/api/ranges.h"
 
 #include "somaplan/core/errors.h"
+#include "somaplan/geometry/separation.h"
 #include "somaplan/input/io.h"
 #include "somaplan/input/library.h"
 #include "somaplan/plan/plan_json.h"
@@ -102,25 +103,11 @@ void apply_options(const json& o, api::JobSpec& spec) {
 // offsets from one centre cell, so separate figures are separate jobs. Without this check such
 // a shape ended no_plan with empty failures, saying nothing.
 void check_connected(const Cells& cells) {
-  if (cells.empty()) return;
-  const std::set<Cell> all(cells.begin(), cells.end());
-  std::set<Cell> reached = {cells[0]};
-  std::vector<Cell> frontier = {cells[0]};
-  static constexpr Cell kSteps[] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
-                                    {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
-  while (!frontier.empty()) {
-    const Cell c = frontier.back();
-    frontier.pop_back();
-    for (Cell step : kSteps)
-      if (all.count(c + step) && reached.insert(c + step).second) frontier.push_back(c + step);
-  }
-  for (const Cell& c : cells)
-    if (!reached.count(c))
-      fail("not_connected", "shape.cells",
-           "the shape is not face-connected: cell " + to_string(c) + " is not joined to " +
-               to_string(cells[0]) + " (" + std::to_string(cells.size() - reached.size()) + " of " +
-               std::to_string(cells.size()) +
-               " cells are apart); submit each piece as its own job");
+  if (const auto apart = separation(cells))
+    fail("not_connected", "shape.cells",
+         "the shape is not face-connected: cell " + to_string(apart->cell) + " is not joined to " +
+             to_string(cells[0]) + " (" + std::to_string(apart->apart) + " of " +
+             std::to_string(cells.size()) + " cells are apart); submit each piece as its own job");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // Checks on raw cell lists shared by validate() (parts.cc) and the parsers (io.cc), so that a
-// JSON part and a validated part are refused for the same reasons with the same words.
+// JSON part and a validated part are refused for the same reasons with the same words. (Where a
+// list falls apart is public: somaplan/geometry/separation.h.)
 #pragma once
 
 #include <cstddef>
@@ -13,9 +14,5 @@ namespace somaplan::detail {
 // Indices (first, second) of the earliest repeated cell in input order: cells[second] equals
 // cells[first], first < second. nullopt when all cells are distinct.
 std::optional<std::pair<size_t, size_t>> find_duplicate(const Cells& cells);
-
-// For a non-empty, duplicate-free list that is not face-connected: a cell that cannot be reached
-// from cells[0] through shared faces (the first such in input order). nullopt when connected.
-std::optional<Cell> separated_cell(const Cells& cells);
 
 }  // namespace somaplan::detail

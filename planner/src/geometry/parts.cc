@@ -8,6 +8,7 @@
 
 #include "cell_checks.h"
 #include "somaplan/core/errors.h"
+#include "somaplan/geometry/separation.h"
 
 namespace somaplan {
 
@@ -19,27 +20,6 @@ std::optional<std::pair<size_t, size_t>> find_duplicate(const Cells& cells) {
     auto [it, inserted] = first_seen.emplace(cells[i], i);
     if (!inserted) return std::pair{it->second, i};
   }
-  return std::nullopt;
-}
-
-std::optional<Cell> separated_cell(const Cells& cells) {
-  if (cells.empty() || face_connected(cells)) return std::nullopt;
-  // Only on the error path: a flood fill from cells[0] to name a cell of another piece.
-  const std::set<Cell> all(cells.begin(), cells.end());
-  std::set<Cell> reached = {cells[0]};
-  std::vector<Cell> frontier = {cells[0]};
-  static constexpr Cell kSteps[] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
-                                    {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
-  while (!frontier.empty()) {
-    const Cell c = frontier.back();
-    frontier.pop_back();
-    for (Cell step : kSteps) {
-      const Cell n = c + step;
-      if (all.count(n) && reached.insert(n).second) frontier.push_back(n);
-    }
-  }
-  for (Cell c : cells)
-    if (!reached.count(c)) return c;
   return std::nullopt;
 }
 
@@ -125,9 +105,9 @@ void validate(const Shape& target, const PartSet& parts, int max_cells) {
     if (!names.insert(p.name).second)
       fail("duplicate_part", what, "two parts are named '" + p.name + "'");
     check_cells(p.cells, what, max_cells);
-    if (auto apart = detail::separated_cell(p.cells))
+    if (auto apart = separation(p.cells))
       fail("not_connected", what,
-           "is not face-connected: cell " + to_string(*apart) + " is not joined to " +
+           "is not face-connected: cell " + to_string(apart->cell) + " is not joined to " +
                to_string(p.cells[0]));
     total += static_cast<long long>(p.cells.size());
   }

@@ -11,8 +11,8 @@
 #include <set>
 #include <vector>
 
-#include "geometry/cell_checks.h"
 #include "somaplan/core/errors.h"
+#include "somaplan/geometry/separation.h"
 #include "somaplan/input/library.h"
 
 namespace somaplan {
@@ -304,9 +304,9 @@ std::string part_name(const ojson& j, const std::string& where) {
 
 // Normalizes and checks one part read from JSON; where names the part ("parts.ell").
 Part make_part(std::string name, Cells cells, const std::string& where) {
-  if (auto apart = detail::separated_cell(cells))
+  if (auto apart = separation(cells))
     fail("not_connected", where,
-         "part '" + name + "' is not face-connected: cell " + to_string(*apart) +
+         "part '" + name + "' is not face-connected: cell " + to_string(apart->cell) +
              " is not joined to " + to_string(cells[0]));
   return {std::move(name), normalize(cells)};
 }
@@ -380,13 +380,13 @@ PartSet parse_parts_text(std::string_view text, const ParseLimits& limits) {
   for (const TextCubie& c : cubies) drawn[c.mark].push_back(c.cell);
   PartSet set;
   for (auto& [mark, cells] : drawn) {
-    if (auto apart = detail::separated_cell(cells)) {
+    if (auto apart = separation(cells)) {
       // Point at the separated cubie in the text.
       for (const TextCubie& c : cubies)
-        if (c.mark == mark && c.cell == *apart)
+        if (c.mark == mark && c.cell == apart->cell)
           fail("not_connected", at(c.line, c.column),
                std::string("part '") + mark + "' is not face-connected: this cubie " +
-                   to_string(*apart) + " is not joined to " + to_string(cells[0]));
+                   to_string(apart->cell) + " is not joined to " + to_string(cells[0]));
     }
     set.push_back({std::string(1, mark), normalize(cells)});
   }
