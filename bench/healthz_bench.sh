@@ -15,36 +15,11 @@ set -euo pipefail
 
 BUILD=${1:-build}
 DURATION=${2:-10}
-DAEMON="$BUILD/bin/somaplan-daemon"
-[ -x "$DAEMON" ] || { echo "no $DAEMON: build the somaplan-daemon target first" >&2; exit 2; }
-command -v wrk >/dev/null || { echo "wrk is not installed" >&2; exit 2; }
-
-WORK=$(mktemp -d)
-cleanup() {
-  [ -n "${FLOOD:-}" ] && kill "$FLOOD" 2>/dev/null || true
-  [ -n "${PID:-}" ] && kill -TERM "$PID" 2>/dev/null && wait "$PID" 2>/dev/null || true
-  rm -rf "$WORK"
-}
-trap cleanup EXIT
-
-"$DAEMON" --port 0 --port-file "$WORK/port" --data-dir "$WORK/data" --workers 2 \
-  --io-threads 2 --log-level warn --max-queued 100000 --grace 0 >"$WORK/daemon.log" 2>&1 &
-PID=$!
-for _ in $(seq 100); do [ -s "$WORK/port" ] && break; sleep 0.1; done
-PORT=$(cat "$WORK/port")
-BASE="http://127.0.0.1:$PORT"
-echo "daemon pid $PID on $BASE"
-
-json_field() { python3 -c "import sys, json; print(json.load(sys.stdin)$1)"; }
-post() { curl -s -X POST "$BASE/v1/jobs" -H 'Content-Type: application/json' -d "$1"; }
-state_of() { curl -s "$BASE/v1/jobs/$1" | json_field "['state']"; }
-
+. "$(dirname "$0")/daemon_bench_lib.sh"
+bench_setup "$BUILD"
+start_daemon --workers 2 --io-threads 2 --grace 0
 CUBE='{"figure": "cube"}'
-JOB=$(post "$CUBE" | json_field "['id']")
-for _ in $(seq 600); do
-  case "$(state_of "$JOB")" in queued|running) sleep 0.05 ;; *) break ;; esac
-done
-[ "$(state_of "$JOB")" = succeeded ] || { echo "cube job did not succeed" >&2; exit 1; }
+plan_cube
 
 # wrk's "99%" line in milliseconds.
 p99_ms() {

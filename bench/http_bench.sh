@@ -15,40 +15,10 @@ set -euo pipefail
 BUILD=${1:-build}
 DURATION=${2:-10}
 N=${N:-40}
-DAEMON="$BUILD/bin/somaplan-daemon"
-[ -x "$DAEMON" ] || { echo "no $DAEMON: build the somaplan-daemon target first" >&2; exit 2; }
-command -v wrk >/dev/null || { echo "wrk is not installed" >&2; exit 2; }
-
-WORK=$(mktemp -d)
-cleanup() {
-  [ -n "${PID:-}" ] && kill -TERM "$PID" 2>/dev/null && wait "$PID" 2>/dev/null || true
-  rm -rf "$WORK"
-}
-trap cleanup EXIT
-
-"$DAEMON" --port 0 --port-file "$WORK/port" --data-dir "$WORK/data" --workers 2 \
-  --log-level warn --max-queued 100000 >"$WORK/daemon.log" 2>&1 &
-PID=$!
-for _ in $(seq 100); do [ -s "$WORK/port" ] && break; sleep 0.1; done
-PORT=$(cat "$WORK/port")
-BASE="http://127.0.0.1:$PORT"
-echo "daemon pid $PID on $BASE"
-
-json_field() { python3 -c "import sys, json; print(json.load(sys.stdin)$1)"; }
-
-wait_done() {  # job id -> final state
-  local state
-  for _ in $(seq 600); do
-    state=$(curl -s "$BASE/v1/jobs/$1" | json_field "['state']")
-    case "$state" in queued|running) sleep 0.05 ;; *) echo "$state"; return ;; esac
-  done
-  echo timeout
-}
-
-JOB=$(curl -s -X POST "$BASE/v1/jobs" -H 'Content-Type: application/json' \
-        -d '{"figure": "cube"}' | json_field "['id']")
-STATE=$(wait_done "$JOB")
-[ "$STATE" = succeeded ] || { echo "cube job ended $STATE" >&2; exit 1; }
+. "$(dirname "$0")/daemon_bench_lib.sh"
+bench_setup "$BUILD"
+start_daemon --workers 2
+plan_cube
 PLAN=$(curl -s "$BASE/v1/jobs/$JOB" | json_field "['plans'][0]")
 echo "cube: job $JOB plan $PLAN"
 
