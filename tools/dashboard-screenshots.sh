@@ -5,7 +5,8 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$root/build}"
-cmake --build "$build" --target somaplan-daemon dashboard
+cmake --build "$build" --target somaplan-daemon adept-sim dashboard
 node "$root/tests/dashboard/screenshots.mjs" --daemon "$build/bin/somaplan-daemon" \
+  --adept-sim "$build/bin/adept-sim" \
   --dashboard "$build/dashboard" --node-modules "$build/dashboard-stage/node_modules" \
   --out "$root/docs/img"

@@ -28,3 +28,18 @@ add_test(NAME dashboard_browser
 # 77: no Chromium on this machine. The browser and the daemon's worker want both cores.
 set_tests_properties(dashboard_browser PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 PROCESSORS 2
                      LABELS "dashboard;browser;slow")
+
+# The job page's advice, trace, tilt and progress cases (job_page_test.mjs): the same runner with
+# another suite, and the simulator that writes the motion trace.
+if(TARGET adept-sim)
+  add_test(NAME dashboard_job_browser
+           COMMAND ${SOMAPLAN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/run.mjs
+                   --suite job_page_test.mjs
+                   --daemon $<TARGET_FILE:somaplan-daemon>
+                   --adept-sim $<TARGET_FILE:adept-sim>
+                   --dashboard ${SOMAPLAN_DASHBOARD_OUT}
+                   --node-modules ${SOMAPLAN_DASHBOARD_NODE_MODULES}
+                   --out ${CMAKE_BINARY_DIR}/dashboard-job-test)
+  set_tests_properties(dashboard_job_browser PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 PROCESSORS 2
+                       LABELS "dashboard;browser;slow")
+endif()

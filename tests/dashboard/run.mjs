@@ -5,12 +5,12 @@
 //
 //   node tests/dashboard/run.mjs --daemon build/bin/somaplan-daemon --dashboard build/dashboard \
 //        --node-modules build/dashboard-stage/node_modules --out build/dashboard-test [--only cube]
+//        [--suite job_page_test.mjs --adept-sim build/bin/adept-sim]
 //
 // Exit status: 0 all passed, 1 a test failed, 77 no browser here (ctest reports it skipped).
 import {createRequire} from 'node:module';
 import fs from 'node:fs';
 import path from 'node:path';
-import {tests} from './dashboard_test.mjs';
 import {Daemon, launchBrowser, sleep} from './harness.mjs';
 
 function args() {
@@ -35,6 +35,8 @@ async function main() {
   }
   if (!fs.existsSync(a.daemon)) throw new Error(`no daemon binary at ${a.daemon} (build somaplan-daemon)`);
   if (!fs.existsSync(path.join(a.dashboard, 'index.html'))) throw new Error(`no built dashboard in ${a.dashboard}`);
+  // --suite FILE: another file of cases beside this one (default dashboard_test.mjs).
+  const {tests} = await import(new URL(a.suite || './dashboard_test.mjs', import.meta.url).href);
   const require = createRequire(path.join(path.resolve(a.nodeModules), 'noop.js'));
   const {chromium} = require('playwright-core');
 
@@ -61,7 +63,7 @@ async function main() {
   });
   page.on('pageerror', (e) => consoleErrors.push(String(e)));
   const env = {page, context, daemon, out: a.out, nodeModules: path.resolve(a.nodeModules), consoleErrors, consoleAll,
-               shared: {}, sleep};
+               shared: {}, sleep, args: a};
 
   let failed = 0, ran = 0;
   const t0 = Date.now();

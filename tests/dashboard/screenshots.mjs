@@ -5,10 +5,15 @@
 //        --dashboard build/dashboard --node-modules build/dashboard-stage/node_modules --out docs/img
 //
 // (tools/dashboard-screenshots.sh builds what it needs and runs this.) Writes
-// dashboard-player-step{2,4,7}.png, dashboard-no-plan.png and dashboard-narrow.png.
+// dashboard-player-step{2,4,7}.png, dashboard-no-plan.png, dashboard-narrow.png, and for the
+// job page's later features dashboard-advice-offer.png (a no-plan figure that advice makes
+// buildable), dashboard-advised-layout.png (the job planned with it) and, with --adept-sim,
+// dashboard-trace.png (the cube's plan playing the simulator's motion trace).
 import {createRequire} from 'node:module';
 import fs from 'node:fs';
 import path from 'node:path';
+import os from 'node:os';
+import {execFileSync} from 'node:child_process';
 import {Daemon, launchBrowser, sleep} from './harness.mjs';
 
 function args() {
@@ -65,6 +70,46 @@ async function main() {
     await page.waitForSelector('[data-testid=target-view]');
     await sleep(300);
     await page.screenshot({path: out('dashboard-no-plan.png'), fullPage: true});
+
+    // Presentation advice: arch has no plan with the default layout; the advice moves the zed.
+    const arch = (await daemon.api('POST', '/v1/jobs', {figure: 'arch'})).json;
+    await waitJob(daemon, arch.id);
+    await page.goto(`${daemon.base}/#/jobs/${arch.id}`);
+    await page.waitForSelector('[data-testid=advice-offer]');
+    await sleep(300);
+    await page.locator('section.card.census').screenshot({path: out('dashboard-advice-offer.png')});
+    await page.click('[data-action=plan-advised]');
+    await page.waitForFunction((id) => !location.hash.endsWith(id), arch.id);
+    await page.waitForSelector('[data-testid=layout]', {timeout: 120000});
+    await sleep(300);
+    await page.locator('[data-testid=layout]').screenshot({path: out('dashboard-advised-layout.png')});
+
+    // The simulator's motion trace of the cube's best plan, a third of the way through.
+    if (a.adeptSim) {
+      const job = (await daemon.api('GET', `/v1/jobs/${cube.id}`)).json;
+      const planId = job.plans[0].id || job.plans[0];
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'somaplan-shots-trace-'));
+      fs.writeFileSync(path.join(dir, 'cube.v2'), (await daemon.api('GET', `/v1/plans/${planId}/val2?format=module`)).text);
+      let json;
+      try {
+        json = execFileSync(a.adeptSim, ['run', path.join(dir, 'cube.v2'), '--json'], {maxBuffer: 1 << 28});
+      } catch (e) {
+        json = e.stdout;
+      }
+      fs.writeFileSync(path.join(dir, 'cube-trace.json'), json);
+      await page.goto(`${daemon.base}/#/jobs/${cube.id}`);
+      await page.waitForSelector(canvas);
+      await page.setInputFiles('[data-testid=trace-file]', path.join(dir, 'cube-trace.json'));
+      await page.waitForSelector(`${canvas}[data-trace="1"]`);
+      await page.evaluate(() => {
+        const s = document.querySelector('[data-testid=trace-slider]');
+        s.value = '330';
+        s.dispatchEvent(new Event('input', {bubbles: true}));
+      });
+      await sleep(300);
+      await player.screenshot({path: out('dashboard-trace.png')});
+      fs.rmSync(dir, {recursive: true, force: true});
+    }
 
     await page.setViewportSize({width: 400, height: 860});
     await page.goto(`${daemon.base}/#/`);

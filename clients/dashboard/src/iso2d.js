@@ -4,11 +4,18 @@
 
 import {shade} from './colors.js';
 import {bounds, axisVector} from './scene.js';
+import {rotate} from './trace.js';
 
 const S2 = Math.SQRT2, S6 = Math.sqrt(6);
 // Screen coordinates (right, down) of a point, before scaling.
 function project([x, y, z]) {
   return [(x + y) / S2, -(-x + y + 2 * z) / S6];
+}
+// The gripper's pointing direction at a grasp (plan-format.md): R(axis, tilt/90) * (0,0,-1).
+export function pointing(axis, tilt) {
+  if (!tilt) return [0, 0, -1];
+  const s = tilt > 0 ? 1 : -1;
+  return axis === 'y' ? [-s, 0, 0] : [0, s, 0];
 }
 // Depth along the eye direction (larger is nearer the eye).
 function depth([x, y, z]) {
@@ -108,6 +115,14 @@ export class Iso2DView {
       }
     }
     ctx.globalAlpha = 1;
+    if (g) this.paintWrist(g, P, k);
+    if (scene.tool) {
+      // A motion trace's tool point (the fallback of view3d's gripper): a stalk up from it.
+      const [a, b] = [P(scene.tool.p), P([scene.tool.p[0], scene.tool.p[1], scene.tool.p[2] + 2.5])];
+      ctx.strokeStyle = '#1d2733';
+      ctx.lineWidth = Math.max(3, k / 6);
+      ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.stroke();
+    }
     if (scene.arrow) {
       const [a, b] = [P(scene.arrow.from), P(scene.arrow.to)];
       ctx.strokeStyle = '#111';
@@ -121,6 +136,54 @@ export class Iso2DView {
       ctx.lineTo(b[0] - L * Math.cos(ang + 0.45), b[1] - L * Math.sin(ang + 0.45));
       ctx.closePath(); ctx.fill();
     }
+  }
+
+  // A motion trace (trace.js) drawn in 2D: each part's cubies moved to their pose.
+  setRig({bodies}) {
+    this.rig = bodies;
+  }
+
+  setRigPose({tool, parts}) {
+    const bodies = this.rig.map((b, i) => {
+      const pose = parts[i];
+      const cells = !pose ? b.cells : b.cells.map((c) => {
+        const w = rotate(pose.q, [c[0] + 0.5, c[1] + 0.5, c[2] + 0.5]);
+        return [0, 1, 2].map((j) => pose.p[j] + w[j] - 0.5);
+      });
+      return {cells, color: b.color};
+    });
+    this.setScene({bodies, tool});
+  }
+
+  // The gripper's approach at a grasp: a stalk from the wrist to the gripped cubie's face, with
+  // its head at the face, along the pointing direction d = R(axis, tilt/90) * (0,0,-1)
+  // (plan-format.md, "Rotations, tilts"): straight down untilted, sideways at a tilt of +-90, so
+  // a tilted put or get reads in the thumbnail and not only in its title.
+  paintWrist(g, P, k) {
+    const d = pointing(g.axis, g.tilt || 0);
+    const c = g.cubie.map((v) => v + 0.5);
+    const at = (s) => P([c[0] - d[0] * s, c[1] - d[1] * s, c[2] - d[2] * s]);
+    const [a, b] = [at(2.3), at(0.6)];
+    const {ctx} = this;
+    ctx.save();
+    ctx.strokeStyle = '#1d2733';
+    ctx.fillStyle = '#1d2733';
+    ctx.lineWidth = Math.max(2, k / 9);
+    ctx.lineCap = 'round';
+    ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.stroke();
+    const ang = Math.atan2(b[1] - a[1], b[0] - a[0]), L = k * 0.32;
+    ctx.beginPath();
+    ctx.moveTo(b[0] + Math.cos(ang) * L * 0.4, b[1] + Math.sin(ang) * L * 0.4);
+    ctx.lineTo(b[0] - L * Math.cos(ang - 0.5), b[1] - L * Math.sin(ang - 0.5));
+    ctx.lineTo(b[0] - L * Math.cos(ang + 0.5), b[1] - L * Math.sin(ang + 0.5));
+    ctx.closePath(); ctx.fill();
+    if (g.tilt) {
+      // The tilt in figures too, top left, for a reader who cannot judge the stalk's angle.
+      ctx.font = `${Math.max(10, Math.round(this.canvas.height / 9))}px sans-serif`;
+      ctx.textBaseline = 'top';
+      ctx.fillText(`tilt ${g.tilt > 0 ? '+' : '−'}${Math.abs(g.tilt)}°`, 4, 4);
+    }
+    ctx.restore();
   }
 
   dispose() {}

@@ -8,6 +8,8 @@ import {PlanPlayer} from './plan_player.js';
 import {createView} from './view3d.js';
 import {TARGET_COLOR} from './colors.js';
 import {whyNoPlan, FAILURE_WORDS, LIMIT_WORDS} from './why_no_plan.js';
+import {adviceOf, layoutCard, adviseRequest} from './layout_view.js';
+import {planCost, workFraction} from './job_progress.js';
 
 const STAGES = ['solving', 'ordering', 'regrasping', 'padding'];
 
@@ -155,7 +157,10 @@ export class JobView {
     if (r.target) rows.push(['target', `${r.target.name || 'shape'}, ${r.target.cubies} cubies`]);
     if (r.parts) rows.push(['parts', `${r.parts.count}: ${(r.parts.names || []).join(', ')}`]);
     if (r.robot_brief) rows.push(['robot', r.robot_brief]);
-    if (r.layout) rows.push(['layout', `${(r.layout.locations || []).join(' ')}${r.layout.default ? ' (default)' : ''}`]);
+    const advice = adviceOf(this.job);
+    if (advice && advice.asked)
+      rows.push(['layout', `advise (${advice.status === 'advised' ? `moved: ${(advice.moved || []).join(', ')}` : String(advice.status || '').replace(/_/g, ' ')})`]);
+    else if (r.layout) rows.push(['layout', `${(r.layout.locations || []).join(' ')}${r.layout.default ? ' (default)' : ''}`]);
     if (r.options) rows.push(['plans wanted', String(r.options.best_k)]);
     return h('div.block.request', {dataset: {testid: 'request'}}, h('h3', 'Request'),
              h('table.kv.wrap', h('tbody', rows.map(([k, v]) => h('tr', h('th', k), h('td', v))))));
@@ -176,8 +181,9 @@ export class JobView {
     this.targetView.setScene({bodies: [{cells, color: TARGET_COLOR}]});
   }
 
-  // A queued or running job: the planner's stages with the current one marked, its counters,
-  // and the plans found so far.
+  // A queued or running job: the planner's stages with the current one marked, a progress bar
+  // from the engine's estimate of the work done (progress.work_fraction, 0..1, or null when it
+  // cannot tell), and the plans found so far with their cost.
   showRunning() {
     const j = this.job;
     if (!this.runCard) {
@@ -187,17 +193,53 @@ export class JobView {
     const at = j.state === 'queued' ? -1 : STAGES.indexOf(j.stage);
     const want = (j.request && j.request.options && j.request.options.best_k) || 1;
     const found = (j.progress && j.progress.plans_found) || 0;
+    const f = workFraction(j);
+    const bar = f === null
+        ? h('div.progress.unknown', {role: 'progressbar', 'aria-label': 'Work done', 'aria-valuetext': 'unknown',
+                                     dataset: {testid: 'work-progress', fraction: 'unknown'}}, h('div.bar'))
+        : h('div.progress', {role: 'progressbar', 'aria-label': 'Work done', 'aria-valuemin': 0, 'aria-valuemax': 100,
+                             'aria-valuenow': Math.round(100 * f), dataset: {testid: 'work-progress', fraction: String(f)}},
+            h('div.bar', {style: {width: `${(100 * f).toFixed(1)}%`}}));
     clear(this.runCard).append(
         h('h3', j.state === 'queued' ? 'Waiting for a worker' : 'Planning'),
         h('ol.stages', {'aria-label': 'Planner stages'}, STAGES.map((s, i) =>
             h(`li${i < at ? '.done' : i === at ? '.now' : ''}`, i === at ? {'aria-current': 'step'} : {}, s))),
-        h('div.progress', {role: 'progressbar', 'aria-label': 'Plans found', 'aria-valuemin': 0,
-                           'aria-valuemax': want, 'aria-valuenow': Math.min(found, want)},
-          h('div.bar', {style: {width: `${Math.min(100, 100 * found / want)}%`}})),
-        h('div.dim', `${found} of ${want} plan${want > 1 ? 's' : ''} found · ${progressLine(j)}. ` +
-                     'The number of solutions still to examine is not known until the search ends.'),
-        Array.isArray(j.plans) && j.plans.length ?
-            h('div', 'Plans so far: ', j.plans.map((p) => h('span.mono', `${p.id || p} `))) : null);
+        bar,
+        h('div.dim', {dataset: {testid: 'work-text'}},
+          f === null ? 'Work done: unknown (the planner cannot yet tell how much of the search is left).'
+                     : `Work done: about ${Math.round(100 * f)}% (the planner's estimate).`),
+        h('div.dim', `${found} of ${want} plan${want > 1 ? 's' : ''} found · ${progressLine(j)}.`),
+        this.plansSoFar());
+    this.loadPlanCosts();
+  }
+
+  // The plans found so far, best first, each with its cost (regrasps, pushes, pads).
+  plansSoFar() {
+    const ids = Array.isArray(this.job.plans) ? this.job.plans.map((p) => p.id || p) : [];
+    if (!ids.length) return null;
+    return h('ol.plans-so-far', {dataset: {testid: 'plans-so-far'}, 'aria-label': 'Plans found so far'},
+             ids.map((id) => h('li', {dataset: {plan: id}}, h('span.mono', id),
+                                (this.costs && this.costs.get(id)) ? ` · ${planCost(this.costs.get(id))}` : '')));
+  }
+
+  // The stats of the job's plans (GET /v1/shapes/{hash}/plans carries each plan's stats), read
+  // again only when the job lists a plan not yet known.
+  async loadPlanCosts() {
+    const ids = Array.isArray(this.job.plans) ? this.job.plans.map((p) => p.id || p) : [];
+    this.costs = this.costs || new Map();
+    if (!ids.some((id) => !this.costs.has(id)) || this.loadingCosts || !this.job.shape_hash) return;
+    this.loadingCosts = true;
+    try {
+      for (const p of plansOf(await api.shapePlans(this.job.shape_hash)))
+        if (p.stats) this.costs.set(p.id, p.stats);
+      for (const id of ids) if (!this.costs.has(id)) this.costs.set(id, null);
+    } catch {
+      return;  // the list says the ids; the costs come on the next refresh
+    } finally {
+      this.loadingCosts = false;
+    }
+    if (this.runCard) this.showRunning();
+    if (this.chooser) this.labelChooser();
   }
 
   async loadResult() {
@@ -238,8 +280,13 @@ export class JobView {
                                              `${plan.stats.pushes} push · solution #${plan.stats.solution_index}`) : null;
     const ids = this.planIds || [id];
     const chooser = ids.length > 1 ? h('div.filters', {dataset: {testid: 'plan-chooser'}}, ids.map((p, i) =>
-        h(`button.chip${p === id ? '.on' : ''}`, {type: 'button', title: p, onclick: () => this.openPlan(p)},
+        h(`button.chip${p === id ? '.on' : ''}`, {type: 'button', title: p, dataset: {plan: p, rank: i + 1},
+                                                  onclick: () => this.openPlan(p)},
           i === 0 ? 'best' : `#${i + 1}`))) : null;
+    this.chooser = chooser;
+    if (chooser) { this.labelChooser(); this.loadPlanCosts(); }
+    const advice = adviceOf(this.job);
+    const acquisition = Object.fromEntries((plan.steps || []).map((s) => [s.part, s.acquisition]));
     clear(this.body).append(
         h('section.card', h('div.card-head', h('h3', 'Plan ', h('span.mono.dim', String(id))), chooser, stats),
           this.player.el),
@@ -253,9 +300,19 @@ export class JobView {
                          onclick: () => this.download(id, '')}, 'Download .v2'),
             h('button', {type: 'button', dataset: {action: 'download-module'},
                          onclick: () => this.download(id, 'module')}, 'Download module'))),
-          pre));
+          pre),
+        advice && Array.isArray(advice.layout) ? layoutCard(advice, {acquisition}) : null);
     api.val2(id).then((text) => this.showProgram(pre, text),
                       (e) => { pre.textContent = `No program: ${e.message}`; });
+  }
+
+  // Each plan's chip says its cost once the stats are in (the chip's text stays its rank).
+  labelChooser() {
+    for (const b of this.chooser.querySelectorAll('button.chip')) {
+      const c = this.costs && this.costs.get(b.dataset.plan);
+      const base = b.dataset.rank === '1' ? 'best' : `#${b.dataset.rank}`;
+      b.textContent = c ? `${base} · ${planCost(c)}` : base;
+    }
   }
 
   // The program with line numbers (CSS counters: the text itself is unchanged), split into the
@@ -356,7 +413,54 @@ export class JobView {
     const c = kvTable(censusOf(j), 'census-table');
     if (c) card.append(h('details', h('summary', 'All counters'), c));
     this.body.prepend(card);
+    this.showAdviceOffer(card);
     this.showTarget();
+  }
+
+  // Presentation advice on a job without a plan (docs/api.md): when the daemon's advice says a
+  // layout would make the figure buildable, that layout and a one-click "plan with advised
+  // layout"; when it says none would, why. A job that carries no advice (an older daemon, a
+  // custom layout) still gets the offer: the daemon then searches for a layout itself.
+  showAdviceOffer(card) {
+    const j = this.job;
+    if (j.state !== 'no_plan') return;
+    const advice = adviceOf(j);
+    const box = h('div.advice-offer', {dataset: {testid: 'advice-offer'}});
+    if (advice && advice.asked) {
+      box.append(h('h4', 'Presentation advice'),
+                 h('p', {dataset: {testid: 'advice-reason'}}, `This job asked for advice: ${advice.reason || advice.status}.`));
+      card.append(box);
+      return;
+    }
+    if (advice && !advice.would_help) {
+      box.append(h('h4', 'Presentation advice'),
+                 h('p', {dataset: {testid: 'advice-reason'}},
+                   `No other layout of the parts helps: ${advice.reason || advice.status}.`));
+      card.append(box);
+      return;
+    }
+    const {body, why} = adviseRequest(j);
+    const button = h('button.primary', {type: 'button', dataset: {action: 'plan-advised'}, disabled: !body,
+                                        onclick: () => this.planAdvised(body, button)},
+                     'Plan with advised layout');
+    box.append(h('h4', 'Presentation advice'),
+               h('p', advice ? `Laying the parts out differently makes this figure buildable: ${advice.reason || ''}`
+                             : 'The daemon did not say whether another layout would help; it can search for one.'),
+               button, body ? null : h('p.dim', `Not offered here: ${why}.`));
+    card.append(box);
+    if (advice && Array.isArray(advice.layout)) card.after(layoutCard(advice));
+  }
+
+  // Submits the same request with "layout": "advise" and opens the new job.
+  async planAdvised(body, button) {
+    button.disabled = true;
+    try {
+      const job = await api.submit(body);
+      location.hash = `#/jobs/${encodeURIComponent(job.id)}`;
+    } catch (e) {
+      button.disabled = false;
+      this.app.toast(`Submit failed: ${e.message}`);
+    }
   }
 
   destroy() {

@@ -10,12 +10,14 @@ import {h, clear} from './dom.js';
 import {createView} from './view3d.js';
 import {Iso2DView} from './iso2d.js';
 import {partColors, fade, TARGET_COLOR} from './colors.js';
+import {buildTimeline, stateAt, stepAt, TraceError} from './trace.js';
 
 const FADE = 0.62;        // how far the placed parts are mixed with white
 const LIFT = 1.6;         // cubits of clearance above the assemblage while arriving
 const ARRIVE_MS = 900;    // hold above, then lower, at speed 1
 const DWELL_MS = 1100;    // the pause between two steps when playing, at speed 1
 export const SPEEDS = [0.5, 1, 2, 4];
+let playerCount = 0;  // ids for the trace file inputs' labels
 
 const fmtCell = (c) => `(${c.join(',')})`;
 const fmtGrasp = (g) => (g ? `cubie ${fmtCell(g.cubie)}, fingers along ${g.axis}` : '');
@@ -80,12 +82,12 @@ export function journey(step, color) {
     out.push({
       title: `Regrasp${n}: put down`,
       lines: [`tilt ${fmtTilt(m.put_tilt)}`, fmtGrasp(m.put_grasp)],
-      scene: {bodies: [{cells: m.table, color}], grasp: m.put_grasp},
+      scene: {bodies: [{cells: m.table, color}], grasp: {...m.put_grasp, tilt: m.put_tilt || 0}},
     });
     out.push({
       title: `Regrasp${n}: take again`,
       lines: [`tilt ${fmtTilt(m.get_tilt)}`, fmtGrasp(m.get_grasp)],
-      scene: {bodies: [{cells: m.table, color}], grasp: m.get_grasp},
+      scene: {bodies: [{cells: m.table, color}], grasp: {...m.get_grasp, tilt: m.get_tilt || 0}},
     });
   });
   const lines = [`put: ${fmtGrasp(step.put_grasp)}`];
@@ -124,6 +126,20 @@ export class PlanPlayer {
     this.speedSel = h('select.speed', {'aria-label': 'Speed', dataset: {testid: 'speed'},
                                        onchange: () => { this.speed = Number(this.speedSel.value); }},
                       SPEEDS.map((v) => h('option', {value: String(v), selected: v === 1}, `${v}×`)));
+    // The simulator's motion trace (trace.js): loaded from a file (input or dropped on the view),
+    // it turns the view into the work cell, played by the same play/pause and speed.
+    this.traceFile = h('input.trace-file', {type: 'file', accept: '.json,application/json', id: `trace-file-${++playerCount}`,
+                                            dataset: {testid: 'trace-file'},
+                                            onchange: () => this.traceFile.files[0] && this.loadTraceFile(this.traceFile.files[0])});
+    this.traceStatus = h('span.trace-status', {dataset: {testid: 'trace-status'}, 'aria-live': 'polite'});
+    this.traceSlider = h('input.slider.trace-slider', {type: 'range', min: 0, max: 1000, value: 0, step: 1, hidden: true,
+                                                      'aria-label': 'Trace time', dataset: {testid: 'trace-slider'},
+                                                      oninput: () => { this.pause(); this.setTraceTime(this.trace.duration * Number(this.traceSlider.value) / 1000); }});
+    this.traceLeave = h('button.small', {type: 'button', hidden: true, dataset: {action: 'leave-trace'},
+                                         onclick: () => this.leaveTrace()}, 'Back to the steps');
+    this.traceBox = h('div.trace-load',
+        h('label', {for: this.traceFile.id}, 'Motion trace (adept-sim run … --json):'), ' ', this.traceFile, ' ',
+        this.traceLeave, ' ', this.traceStatus);
     this.strip = h('div.journey', {dataset: {testid: 'journey'}});
     this.list = h('ol.step-list', {'aria-label': 'Steps'});
     this.thumbs = [];
@@ -138,9 +154,19 @@ export class PlanPlayer {
             this.slider,
             btn('▶', 'Forward (→)', 'forward', () => { this.pause(); this.go(this.pos + 1); }),
             btn('▶|', 'Last (End)', 'last', () => { this.pause(); this.go(this.steps.length); }),
-            this.playBtn, this.speedSel)),
+            this.playBtn, this.speedSel),
+          this.traceSlider, this.traceBox),
         h('div.player-side', h('h3', 'This step'), this.strip, h('h3', 'Steps'), this.list));
     this.view = createView(this.canvas);
+    const wrap = this.canvas.parentElement;
+    wrap.addEventListener('dragover', (e) => { e.preventDefault(); wrap.classList.add('drop'); });
+    wrap.addEventListener('dragleave', () => wrap.classList.remove('drop'));
+    wrap.addEventListener('drop', (e) => {
+      e.preventDefault();
+      wrap.classList.remove('drop');
+      const f = e.dataTransfer && e.dataTransfer.files[0];
+      if (f) this.loadTraceFile(f);
+    });
     this.renderList();
     this.onKey = (e) => this.key(e);
     document.addEventListener('keydown', this.onKey);
@@ -174,12 +200,9 @@ export class PlanPlayer {
   }
 
   play() {
+    if (this.trace) { this.playTrace(); return; }
     if (this.pos >= this.steps.length) this.go(0);
-    this.playing = true;
-    this.playBtn.textContent = '❚❚ Pause';
-    this.playBtn.title = 'Pause';
-    this.playBtn.setAttribute('aria-label', 'Pause');
-    this.canvas.dataset.playing = '1';
+    this.setPlaying();
     const next = () => {
       if (!this.playing) return;
       if (this.pos >= this.steps.length) { this.pause(); return; }
@@ -193,6 +216,7 @@ export class PlanPlayer {
     if (!this.playing) return;
     this.playing = false;
     clearTimeout(this.playTimer);
+    cancelAnimationFrame(this.traceFrame);
     this.playBtn.textContent = '▶ Play';
     this.playBtn.title = 'Play';
     this.playBtn.setAttribute('aria-label', 'Play');
@@ -220,8 +244,106 @@ export class PlanPlayer {
     this.frame = requestAnimationFrame(tick);
   }
 
+  // Plays the trace from where it stands (from the start when at its end), one frame at a time,
+  // at the speed chosen: 1x is 10 cubits of tool travel per second.
+  playTrace() {
+    if (this.traceTime >= this.trace.duration) this.setTraceTime(0);
+    this.setPlaying();
+    let last = performance.now();
+    const tick = (now) => {
+      if (!this.playing || !this.trace) return;
+      const s = this.traceTime + (now - last) / 1000 * this.speed;
+      last = now;
+      this.setTraceTime(Math.min(this.trace.duration, s));
+      if (s >= this.trace.duration) { this.pause(); return; }
+      this.traceFrame = requestAnimationFrame(tick);
+    };
+    this.traceFrame = requestAnimationFrame(tick);
+  }
+
+  setPlaying() {
+    this.playing = true;
+    this.playBtn.textContent = '❚❚ Pause';
+    this.playBtn.title = 'Pause';
+    this.playBtn.setAttribute('aria-label', 'Pause');
+    this.canvas.dataset.playing = '1';
+  }
+
+  async loadTraceFile(file) {
+    let json;
+    try {
+      json = JSON.parse(await file.text());
+    } catch (e) {
+      this.traceError(`${file.name} is not JSON: ${e.message}`);
+      return;
+    }
+    this.loadTrace(json, file.name);
+  }
+
+  loadTrace(json, name = 'trace') {
+    let tl;
+    try {
+      tl = buildTimeline(json, this.plan);
+    } catch (e) {
+      if (!(e instanceof TraceError)) throw e;
+      this.traceError(`${name}: ${e.message}`);
+      return;
+    }
+    this.pause();
+    cancelAnimationFrame(this.frame);
+    this.trace = tl;
+    this.view.setRig({bodies: tl.bodies.map((b) => ({...b, color: this.color(b.name)})), extent: tl.extent});
+    this.canvas.dataset.trace = '1';
+    this.canvas.dataset.settled = '1';
+    this.traceSlider.hidden = false;
+    this.traceLeave.hidden = false;
+    this.traceStatus.classList.remove('bad');
+    this.traceStatus.textContent = `${name}: ${tl.segments.length} motions, ${tl.duration.toFixed(1)} s at 1×` +
+        (tl.fault ? `; the run stopped: ${tl.fault}` : '; the run built the figure');
+    this.setTraceTime(0);
+  }
+
+  traceError(text) {
+    this.traceStatus.classList.add('bad');
+    this.traceStatus.textContent = text;
+  }
+
+  leaveTrace() {
+    this.pause();
+    this.trace = null;
+    delete this.canvas.dataset.trace;
+    delete this.canvas.dataset.traceTime;
+    delete this.canvas.dataset.tool;
+    this.traceSlider.hidden = true;
+    this.traceLeave.hidden = true;
+    this.traceStatus.textContent = '';
+    this.go(this.pos);
+  }
+
+  // The work cell at time s of the trace; the step list follows the part being placed.
+  setTraceTime(s) {
+    const tl = this.trace;
+    this.traceTime = Math.max(0, Math.min(tl.duration, s));
+    const st = stateAt(tl, this.traceTime);
+    this.view.setRigPose(st);
+    this.canvas.dataset.traceTime = this.traceTime.toFixed(3);
+    this.canvas.dataset.tool = st.tool.p.map((v) => v.toFixed(2)).join(',');
+    this.traceSlider.value = String(Math.round(1000 * this.traceTime / tl.duration));
+    const g = tl.segments[st.segment];
+    clear(this.caption).append(h('strong', 'Trace'),
+        ` — motion ${st.segment + 1} of ${tl.segments.length}: ${g.instruction || 'motion'} in ${g.program || '?'}, line ${g.line ?? '?'}`,
+        st.held >= 0 ? `, holding ${tl.bodies[st.held].name}` : '');
+    const pos = stepAt(tl, this.traceTime);
+    if (pos !== this.pos) this.markStep(pos);
+  }
+
   go(pos) {
     pos = Math.max(0, Math.min(this.steps.length, pos));
+    if (this.trace) {
+      this.setTraceTime(this.trace.starts[pos] || 0);
+      if (this.pos !== pos) this.markStep(pos);
+      return;
+    }
     this.pos = pos;
     this.slider.value = String(pos);
     const scene = sceneAt(this.plan, pos, this.color);
@@ -240,6 +362,13 @@ export class PlanPlayer {
           s.manipulations && s.manipulations.length ? `, ${s.manipulations.length} regrasp${s.manipulations.length > 1 ? 's' : ''}` : '',
           s.push ? ', pushed into place' : '');
     }
+    this.markStep(pos);
+  }
+
+  // The step list and the journey strip at position pos, and the program's lines (onStep).
+  markStep(pos) {
+    this.pos = pos;
+    this.slider.value = String(pos);
     for (const li of this.list.children) {
       const on = Number(li.dataset.pos) === pos;
       li.classList.toggle('on', on);
@@ -259,7 +388,9 @@ export class PlanPlayer {
     }
     const poses = journey(this.steps[this.pos - 1], this.color);
     poses.forEach((p, i) => {
-      const c = h('canvas.thumb', {role: 'img', 'aria-label': p.title});
+      const tilt = (p.scene.grasp && p.scene.grasp.tilt) || 0;
+      const c = h('canvas.thumb', {role: 'img', dataset: {tilt: String(tilt)},
+                                   'aria-label': `${p.title}${tilt ? `, wrist tilted ${tilt > 0 ? '+' : '−'}${Math.abs(tilt)}°` : ''}`});
       this.strip.append(h('figure.pose', c, h('figcaption', h('strong', p.title), ...p.lines.map((l) => h('div', l)))));
       if (i < poses.length - 1) this.strip.append(h('div.pose-arrow', {'aria-hidden': 'true'}, '↓'));
       const v = new Iso2DView(c);
@@ -270,6 +401,7 @@ export class PlanPlayer {
 
   destroy() {
     this.pause();
+    this.trace = null;
     cancelAnimationFrame(this.frame);
     document.removeEventListener('keydown', this.onKey);
     this.view.dispose();

@@ -7,7 +7,15 @@
 // target's empty cubicles). The arriving body and the fingers sit in one group that setLift()
 // raises above the seat. The orbit stays above the table; resetView() returns to the fitted view.
 
-import * as THREE from 'three';
+// Named imports only (issue 15 item 9): the bundle keeps just what the view uses.
+import {
+  BoxGeometry, BufferGeometry, Color, ConeGeometry,
+  CylinderGeometry, DirectionalLight, EdgesGeometry, Float32BufferAttribute,
+  Group, HemisphereLight, LineBasicMaterial, LineSegments,
+  MathUtils, Mesh, MeshLambertMaterial, PerspectiveCamera,
+  Quaternion, Scene, Vector2, Vector3,
+  WebGLRenderer,
+} from 'three';
 import {OrbitControls} from 'three/addons/controls/OrbitControls.js';
 import {bounds, axisVector, partOutline} from './scene.js';
 import {Iso2DView} from './iso2d.js';
@@ -26,73 +34,42 @@ export class WebGLView {
     this.kind = 'webgl';
     // preserveDrawingBuffer keeps the last frame readable (screenshots, toDataURL) since frames are
     // drawn on demand only.
-    this.renderer = new THREE.WebGLRenderer({canvas, antialias: true, preserveDrawingBuffer: true});
+    this.renderer = new WebGLRenderer({canvas, antialias: true, preserveDrawingBuffer: true});
     this.renderer.setPixelRatio(window.devicePixelRatio || 1);
     this.renderer.setClearColor(0xf6f7f9, 1);
-    this.scene3 = new THREE.Scene();
-    this.camera = new THREE.PerspectiveCamera(35, 1, 0.1, 500);
+    this.scene3 = new Scene();
+    this.camera = new PerspectiveCamera(35, 1, 0.1, 500);
     this.camera.up.set(0, 0, 1);
-    this.scene3.add(new THREE.HemisphereLight(0xffffff, 0x8090a0, 1.6));
-    const sun = new THREE.DirectionalLight(0xffffff, 1.8);
+    this.scene3.add(new HemisphereLight(0xffffff, 0x8090a0, 1.6));
+    const sun = new DirectionalLight(0xffffff, 1.8);
     sun.position.set(3, -5, 8);
     this.scene3.add(sun);
-    this.content = new THREE.Group();
+    this.content = new Group();
     this.scene3.add(this.content);
     this.controls = new OrbitControls(this.camera, canvas);
     this.controls.addEventListener('change', () => this.render());
     this.controls.maxPolarAngle = Math.PI * 0.49;  // never under the table
-    this.arriving = new THREE.Group();
+    this.arriving = new Group();
     this.fitKey = null;
-    this.boxGeo = new THREE.BoxGeometry(CUBE, CUBE, CUBE);
-    this.edgeGeo = new THREE.EdgesGeometry(this.boxGeo);
+    this.boxGeo = new BoxGeometry(CUBE, CUBE, CUBE);
+    this.edgeGeo = new EdgesGeometry(this.boxGeo);
     this.ro = new ResizeObserver(() => this.render());
     this.ro.observe(canvas);
   }
 
   setScene(scene) {
     this.clear();
-    this.arriving = new THREE.Group();
+    this.arriving = new Group();
     this.arriving.position.z = scene.lift || 0;
     this.content.add(this.arriving);
     const {lo, hi} = bounds(scene);
     // The table: a plate under the footprint, with a one-cell margin.
     const tw = hi[0] - lo[0] + 1.2, td = hi[1] - lo[1] + 1.2;
-    const table = new THREE.Mesh(new THREE.BoxGeometry(tw, td, 0.08),
-                                 new THREE.MeshLambertMaterial({color: 0xdde2e8}));
+    const table = new Mesh(new BoxGeometry(tw, td, 0.08),
+                                 new MeshLambertMaterial({color: 0xdde2e8}));
     table.position.set((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, -0.04);
     this.content.add(table);
-    for (const b of scene.bodies) {
-      const color = new THREE.Color(b.color);
-      const mat = b.ghost ? null : new THREE.MeshLambertMaterial({
-        color, transparent: (b.opacity ?? 1) < 1, opacity: b.opacity ?? 1,
-      });
-      const lineMat = new THREE.LineBasicMaterial({
-        color: b.ghost ? color : b.edge ? new THREE.Color(b.edge) : color.clone().multiplyScalar(0.45),
-        transparent: !!b.ghost, opacity: b.ghost ? 0.45 : 1,
-      });
-      const into = b.arriving ? this.arriving : this.content;
-      for (const [x, y, z] of b.cells) {
-        if (mat) {
-          const m = new THREE.Mesh(this.boxGeo, mat);
-          m.position.set(x + 0.5, y + 0.5, z + 0.5);
-          into.add(m);
-        } else {
-          const e = new THREE.LineSegments(this.edgeGeo, lineMat);
-          e.position.set(x + 0.5, y + 0.5, z + 0.5);
-          into.add(e);
-        }
-      }
-      if (mat) {
-        // The part's own outline, a hair outside its cubies so that it is not hidden by them.
-        const pts = [];
-        const c = centreOf(b.cells);
-        for (const seg of partOutline(b.cells))
-          for (const p of seg) pts.push(...p.map((v, i) => v + (v - c[i]) * 0.004));
-        const g = new THREE.BufferGeometry();
-        g.setAttribute('position', new THREE.Float32BufferAttribute(pts, 3));
-        into.add(new THREE.LineSegments(g, lineMat));
-      }
-    }
+    for (const b of scene.bodies) this.addBody(b, b.arriving ? this.arriving : this.content);
     if (scene.grasp) this.addFingers(scene.grasp);
     if (scene.arrow) this.addArrow(scene.arrow);
     // Refit the camera only when the extent changes, so the user's orbit survives stepping.
@@ -103,6 +80,101 @@ export class WebGLView {
       this.fit(lo, hi);
     }
     this.render();
+  }
+
+  // One body of a scene (scene.js): its cubies, or their outlines for a ghost, and the whole
+  // part's outline, into a group.
+  addBody(b, into) {
+    const color = new Color(b.color);
+    const mat = b.ghost ? null : new MeshLambertMaterial({
+      color, transparent: (b.opacity ?? 1) < 1, opacity: b.opacity ?? 1,
+    });
+    const lineMat = new LineBasicMaterial({
+      color: b.ghost ? color : b.edge ? new Color(b.edge) : color.clone().multiplyScalar(0.45),
+      transparent: !!b.ghost, opacity: b.ghost ? 0.45 : 1,
+    });
+    for (const [x, y, z] of b.cells) {
+      if (mat) {
+        const m = new Mesh(this.boxGeo, mat);
+        m.position.set(x + 0.5, y + 0.5, z + 0.5);
+        into.add(m);
+      } else {
+        const e = new LineSegments(this.edgeGeo, lineMat);
+        e.position.set(x + 0.5, y + 0.5, z + 0.5);
+        into.add(e);
+      }
+    }
+    if (mat) {
+      // The part's own outline, a hair outside its cubies so that it is not hidden by them.
+      const pts = [];
+      const c = centreOf(b.cells);
+      for (const seg of partOutline(b.cells))
+        for (const p of seg) pts.push(...p.map((v, i) => v + (v - c[i]) * 0.004));
+      const g = new BufferGeometry();
+      g.setAttribute('position', new Float32BufferAttribute(pts, 3));
+      into.add(new LineSegments(g, lineMat));
+    }
+  }
+
+  // The whole work cell of a motion trace (trace.js): a floor under its extent, one group per
+  // part (its cubies in its body frame) and the gripper, each moved by setRigPose() without
+  // rebuilding anything, so that an animation frame costs one render.
+  setRig({bodies, extent}) {
+    this.clear();
+    const {lo, hi} = extent;
+    const floor = new Mesh(new BoxGeometry(hi[0] - lo[0] + 4, hi[1] - lo[1] + 4, 0.08),
+                                 new MeshLambertMaterial({color: 0xdde2e8}));
+    floor.position.set((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, -0.04);
+    this.content.add(floor);
+    this.rigParts = bodies.map((b) => {
+      const g = new Group();
+      this.addBody(b, g);
+      this.content.add(g);
+      return g;
+    });
+    this.rigTool = this.makeGripper();
+    this.content.add(this.rigTool.group);
+    this.fitKey = 'rig';
+    const top = [hi[0], hi[1], Math.min(hi[2], 12)];
+    this.fitBox = [[lo[0], lo[1], 0], top];
+    this.fit(...this.fitBox);
+    this.render();
+  }
+
+  setRigPose({tool, parts, closed, held}) {
+    const put = (o, pose) => {
+      o.position.set(...pose.p);
+      o.quaternion.set(pose.q[1], pose.q[2], pose.q[3], pose.q[0]);
+    };
+    parts.forEach((p, i) => { if (p && this.rigParts[i]) put(this.rigParts[i], p); });
+    put(this.rigTool.group, tool);
+    // The fingers: apart when open, on the cubie's faces when holding, together when closed empty.
+    const y = held >= 0 ? 0.54 : closed ? 0.06 : 0.72;
+    this.rigTool.fingers[0].position.y = -y;
+    this.rigTool.fingers[1].position.y = y;
+    this.render();
+  }
+
+  // The gripper in its tool frame (adept_sim/world/work_cell.h): origin between the fingertips,
+  // Y the finger axis, Z out of the gripper (down when it points down). Two fingers, a palm and
+  // the wrist above it; the sizes are the simulator's defaults drawn shorter (fingers 1.6 cubits,
+  // not 6.5) so that the parts under them stay visible.
+  makeGripper() {
+    const group = new Group();
+    const mat = new MeshLambertMaterial({color: 0x5d6673});
+    const edge = new LineBasicMaterial({color: 0x111820});
+    const box = (w, d, hgt, z) => {
+      const geo = new BoxGeometry(w, d, hgt);
+      const o = new Group();
+      o.add(new Mesh(geo, mat), new LineSegments(new EdgesGeometry(geo), edge));
+      o.position.z = z;
+      group.add(o);
+      return o;
+    };
+    const fingers = [box(0.4, 0.08, 1.6, -0.8), box(0.4, 0.08, 1.6, -0.8)];
+    box(0.6, 1.7, 0.3, -1.75);   // the palm, across the fingers
+    box(0.3, 0.3, 2.0, -2.9);    // the wrist
+    return {group, fingers};
   }
 
   // Raises the arriving part and the fingers by z cubits above their place.
@@ -121,49 +193,49 @@ export class WebGLView {
   addFingers({cubie, axis}) {
     const a = axisVector(axis);
     // Mid grey with black edges: each finger reads as a plate, not a dark blob.
-    const mat = new THREE.MeshLambertMaterial({color: 0x8a929e});
-    const edge = new THREE.LineBasicMaterial({color: 0x1d2733});
-    const c = new THREE.Vector3(cubie[0] + 0.5, cubie[1] + 0.5, cubie[2] + 0.5);
+    const mat = new MeshLambertMaterial({color: 0x8a929e});
+    const edge = new LineBasicMaterial({color: 0x1d2733});
+    const c = new Vector3(cubie[0] + 0.5, cubie[1] + 0.5, cubie[2] + 0.5);
     const add = (geo, x, y, z) => {
-      const m = new THREE.Mesh(geo, mat);
+      const m = new Mesh(geo, mat);
       m.position.set(x, y, z);
-      const e = new THREE.LineSegments(new THREE.EdgesGeometry(geo), edge);
+      const e = new LineSegments(new EdgesGeometry(geo), edge);
       e.position.copy(m.position);
       this.arriving.add(m, e);
     };
     for (const s of [-1, 1])
-      add(new THREE.BoxGeometry(a[0] ? 0.08 : 0.6, a[1] ? 0.08 : 0.6, 1.0),
+      add(new BoxGeometry(a[0] ? 0.08 : 0.6, a[1] ? 0.08 : 0.6, 1.0),
           c.x + s * a[0] * 0.54, c.y + s * a[1] * 0.54, c.z + 0.3);
-    add(new THREE.BoxGeometry(a[0] ? 1.16 : 0.24, a[1] ? 1.16 : 0.24, 0.12), c.x, c.y, c.z + 0.86);
-    add(new THREE.BoxGeometry(0.16, 0.16, 1.4), c.x, c.y, c.z + 1.62);  // the wrist, up to the arm
+    add(new BoxGeometry(a[0] ? 1.16 : 0.24, a[1] ? 1.16 : 0.24, 0.12), c.x, c.y, c.z + 0.86);
+    add(new BoxGeometry(0.16, 0.16, 1.4), c.x, c.y, c.z + 1.62);  // the wrist, up to the arm
   }
 
   // The push: a magenta arrow (a shaft and a head, thick enough to read) from where the part was
   // put down to where it is pushed. Magenta is no part's hue, so the arrow is never taken for one.
   addArrow({from, to}) {
-    const f = new THREE.Vector3(...from), t = new THREE.Vector3(...to);
+    const f = new Vector3(...from), t = new Vector3(...to);
     const dir = t.clone().sub(f);
     const len = dir.length();
     if (len < 1e-6) return;
     dir.normalize();
-    const mat = new THREE.MeshLambertMaterial({color: 0xc4148f});  // magenta: no part's hue
+    const mat = new MeshLambertMaterial({color: 0xc4148f});  // magenta: no part's hue
     const head = Math.min(0.45, len * 0.5);
-    const turn = new THREE.Quaternion().setFromUnitVectors(new THREE.Vector3(0, 1, 0), dir);
-    const shaft = new THREE.Mesh(new THREE.CylinderGeometry(0.07, 0.07, len - head, 12), mat);
+    const turn = new Quaternion().setFromUnitVectors(new Vector3(0, 1, 0), dir);
+    const shaft = new Mesh(new CylinderGeometry(0.07, 0.07, len - head, 12), mat);
     shaft.quaternion.copy(turn);
     shaft.position.copy(f).addScaledVector(dir, (len - head) / 2);
-    const cone = new THREE.Mesh(new THREE.ConeGeometry(0.2, head, 16), mat);
+    const cone = new Mesh(new ConeGeometry(0.2, head, 16), mat);
     cone.quaternion.copy(turn);
     cone.position.copy(f).addScaledVector(dir, len - head / 2);
     this.content.add(shaft, cone);
   }
 
   fit(lo, hi) {
-    const centre = new THREE.Vector3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2);
-    const r = Math.max(1.5, new THREE.Vector3(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]).length() / 2);
-    const dist = r / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2)) * 1.25;
+    const centre = new Vector3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2);
+    const r = Math.max(1.5, new Vector3(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]).length() / 2);
+    const dist = r / Math.sin(MathUtils.degToRad(this.camera.fov / 2)) * 1.25;
     centre.z -= 0.15 * r;  // the table below the shape is part of the picture
-    const dir = new THREE.Vector3(0.75, -1.25, 0.95).normalize();
+    const dir = new Vector3(0.75, -1.25, 0.95).normalize();
     this.camera.position.copy(centre).addScaledVector(dir, dist);
     this.controls.target.copy(centre);
     this.controls.update();
@@ -185,7 +257,7 @@ export class WebGLView {
   render() {
     const w = this.canvas.clientWidth, h = this.canvas.clientHeight;
     if (w === 0 || h === 0) return;
-    const size = this.renderer.getSize(new THREE.Vector2());
+    const size = this.renderer.getSize(new Vector2());
     if (size.x !== w || size.y !== h) {
       this.renderer.setSize(w, h, false);
       this.camera.aspect = w / h;
