@@ -213,7 +213,7 @@ export const tests = [
   },
   {
     name: 'a loaded adept-sim trace moves the gripper, with play/pause and speed',
-    timeoutMs: 90000,
+    timeoutMs: 180000,
     async run(env) {
       const {page, daemon, shared, args} = env;
       assert(args.adeptSim, 'run with --adept-sim (the simulator binary)');
@@ -247,25 +247,47 @@ export const tests = [
       await page.waitForSelector('[data-testid=plan-view][data-trace="1"]');
       const motions = trace.events.filter((e) => e.event === 'motion');
       assert((await page.textContent('[data-testid=trace-status]')).includes(`${motions.length} motions`), 'the status counts the motions');
-      // Two times inside the first motion (the empty hand on its way): the gripper has moved.
+      // Two times inside one motion of the empty hand (no part held, so nothing else moves):
+      // the tool's pose differs by more than a cubit, and so do the canvas's pixels.
       const at = async (permille, name) => {
         await page.evaluate((v) => {
           const s = document.querySelector('[data-testid=trace-slider]');
           s.value = String(v);
           s.dispatchEvent(new Event('input', {bubbles: true}));
         }, permille);
-        await page.waitForTimeout(100);
-        return {img: await shot(env, '[data-testid=plan-view]', name),
-                tool: await page.getAttribute('[data-testid=plan-view]', 'data-tool')};
+        const caption = await page.textContent('[data-testid=step-caption]');
+        const tool = await page.getAttribute('[data-testid=plan-view]', 'data-tool');
+        return {caption, tool, motion: (/motion (\d+) of/.exec(caption) || [])[1],
+                img: name ? (await page.waitForTimeout(100), await shot(env, '[data-testid=plan-view]', name)) : null};
       };
-      const a = await at(0, 'trace-0');
-      const b = await at(4, 'trace-4');
+      // The run sampled at every percent, in the page (one round trip).
+      const samples = await page.evaluate(() => {
+        const s = document.querySelector('[data-testid=trace-slider]');
+        const out = [];
+        for (let v = 0; v <= 1000; v += 10) {
+          s.value = String(v);
+          s.dispatchEvent(new Event('input', {bubbles: true}));
+          const caption = document.querySelector('[data-testid=step-caption]').textContent;
+          out.push({v, caption, tool: document.querySelector('[data-testid=plan-view]').dataset.tool,
+                    motion: (/motion (\d+) of/.exec(caption) || [])[1]});
+        }
+        return out;
+      });
+      const gap = (a, b) => Math.hypot(...a.tool.split(',').map((x, i) => Number(x) - Number(b.tool.split(',')[i])));
+      const pair = samples.slice(1).map((b, i) => [samples[i], b]).find(([a, b]) =>
+          a.motion && a.motion === b.motion && !/holding/.test(a.caption) && !/holding/.test(b.caption) && gap(a, b) > 1);
+      assert(pair, 'an empty-hand motion long enough to sample twice');
+      const a = await at(pair[0].v, 'trace-a');
+      const b = await at(pair[1].v, 'trace-b');
       assert(a.tool !== b.tool, `the tool moved (${a.tool} -> ${b.tool})`);
-      const d = diffShare(a.img, b.img);
-      assert(d > 0.001, `the gripper's pixels moved (diff ${d})`);
+      // The whole cell is in view, so the gripper is small: count the pixels that changed.
+      const moved = Math.round(diffShare(a.img, b.img) * a.img.width * a.img.height);
+      assert(moved >= 80, `the gripper's pixels moved (${moved} pixels differ, slider ${pair[0].v} -> ${pair[1].v})`);
       // Later in the run parts have moved too; the slider's end is the run's end.
-      const c = await at(1000, 'trace-end');
-      assert(diffShare(a.img, c.img) > 0.01, 'the end differs from the start');
+      const first = await at(0, 'trace-start');
+      const last = await at(1000, 'trace-end');
+      const changed = Math.round(diffShare(first.img, last.img) * first.img.width * first.img.height);
+      assert(changed >= 300, `the end (the figure built) differs from the start (${changed} pixels)`);
 
       // Play from the start at 4x: time advances; pause stops it.
       await at(0);

@@ -300,8 +300,8 @@ export class JobView {
                          onclick: () => this.download(id, '')}, 'Download .v2'),
             h('button', {type: 'button', dataset: {action: 'download-module'},
                          onclick: () => this.download(id, 'module')}, 'Download module'))),
-          pre),
-        advice && Array.isArray(advice.layout) ? layoutCard(advice, {acquisition}) : null);
+          pre));
+    if (advice && Array.isArray(advice.layout)) this.body.append(layoutCard(advice, {acquisition}));
     api.val2(id).then((text) => this.showProgram(pre, text),
                       (e) => { pre.textContent = `No program: ${e.message}`; });
   }

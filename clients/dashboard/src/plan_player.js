@@ -16,7 +16,7 @@ const FADE = 0.62;        // how far the placed parts are mixed with white
 const LIFT = 1.6;         // cubits of clearance above the assemblage while arriving
 const ARRIVE_MS = 900;    // hold above, then lower, at speed 1
 const DWELL_MS = 1100;    // the pause between two steps when playing, at speed 1
-export const SPEEDS = [0.5, 1, 2, 4];
+export const SPEEDS = [0.5, 1, 2, 4, 8, 16];  // 8x and 16x for a simulator trace's hundreds of motions
 let playerCount = 0;  // ids for the trace file inputs' labels
 
 const fmtCell = (c) => `(${c.join(',')})`;

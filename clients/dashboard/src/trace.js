@@ -108,8 +108,9 @@ export function buildTimeline(json, plan) {
   let time = 0;
   const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
   const grow = (p, r = 0) => { for (let i = 0; i < 3; i++) { lo[i] = Math.min(lo[i], p[i] - r); hi[i] = Math.max(hi[i], p[i] + r); } };
-  parts.forEach((p) => p && grow(p.p, 2));
-  grow(tool.p);
+  // The view's extent: where the parts ever are (the tool's travel above them is left out, so
+  // that the camera frames the parts, not the park position 20 cubits up).
+  parts.forEach((p) => p && grow(p.p, 2.5));
 
   t.events.forEach((e, k) => {
     const where = `events[${k}]`;
@@ -132,7 +133,6 @@ export function buildTimeline(json, plan) {
           .map((p) => ({i: index.get(p.part), by: (p.by || [0, 0, 0]).map((v) => v / cubit)}));
       segments.push({t0: time, t1: time + dur, from, to, path, legs, len, held, offset, closed,
                      parts: parts.slice(), pushed, program: e.program, line: e.line, instruction: e.instruction});
-      path.forEach((p) => grow(p));
       time += dur;
       tool = to;
       for (const {i, by} of pushed) parts[i] = {p: lerp3(parts[i].p, [parts[i].p[0] + by[0], parts[i].p[1] + by[1], parts[i].p[2] + by[2]], 1), q: parts[i].q};
@@ -153,6 +153,7 @@ export function buildTimeline(json, plan) {
     } else if (e.event === 'behaviour' && Array.isArray(e.parts)) {
       parts = parts.slice();
       e.parts.forEach((p, m) => { if (index.has(p.part)) parts[index.get(p.part)] = poseOf(p.pose, cubit, `${where}.parts[${m}].pose`); });
+      parts.forEach((p) => p && grow(p.p, 2.5));
       if (held >= 0) offset = compose(inverse(tool), parts[held]);
     }
   });
