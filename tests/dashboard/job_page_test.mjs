@@ -80,6 +80,9 @@ async function narrowClean(env, what, selector) {
           e.getBoundingClientRect().right > window.innerWidth + 1).slice(0, 3).map((e) => `${e.tagName.toLowerCase()}.${e.className}`)}));
     assert(w.scroll <= w.inner, `${what} at 400 px: no horizontal scroll (scrollWidth ${w.scroll}; ${w.wide.join(', ')})`);
     equal(w.wide, [], `${what} at 400 px: nothing cut off at the right`);
+    // A null or undefined that slipped into the DOM as text would read "null" on the page.
+    const text = await page.textContent('[data-testid=job-view]');
+    assert(!/\b(null|undefined|NaN)\b/.test(text), `${what}: no stray null/undefined/NaN in the page's text`);
     await page.screenshot({path: path.join(env.out, `narrow-${what.replace(/\W+/g, '-')}.png`), fullPage: true});
   } finally {
     await page.setViewportSize(size);

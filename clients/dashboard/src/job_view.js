@@ -22,7 +22,7 @@ function kvTable(obj, testid) {
     for (const [k, v] of Object.entries(o || {})) {
       const name = prefix ? `${prefix}.${k}` : k;
       if (v && typeof v === 'object' && !Array.isArray(v)) walk(v, name);
-      else if (!Array.isArray(v)) rows.push([name, v]);
+      else if (v !== null && v !== undefined && !Array.isArray(v)) rows.push([name, v]);  // null: nothing known
     }
   };
   walk(obj, '');
@@ -208,8 +208,9 @@ export class JobView {
         h('div.dim', {dataset: {testid: 'work-text'}},
           f === null ? 'Work done: unknown (the planner cannot yet tell how much of the search is left).'
                      : `Work done: about ${Math.round(100 * f)}% (the planner's estimate).`),
-        h('div.dim', `${found} of ${want} plan${want > 1 ? 's' : ''} found · ${progressLine(j)}.`),
-        this.plansSoFar());
+        h('div.dim', `${found} of ${want} plan${want > 1 ? 's' : ''} found · ${progressLine(j)}.`));
+    const so = this.plansSoFar();
+    if (so) this.runCard.append(so);
     this.loadPlanCosts();
   }
 
@@ -301,7 +302,8 @@ export class JobView {
             h('button', {type: 'button', dataset: {action: 'download-module'},
                          onclick: () => this.download(id, 'module')}, 'Download module'))),
           pre));
-    if (advice && Array.isArray(advice.layout)) this.body.append(layoutCard(advice, {acquisition}));
+    // The layout right under the plan, above the program: where the parts are to be laid out.
+    if (advice && Array.isArray(advice.layout)) this.body.firstChild.after(layoutCard(advice, {acquisition}));
     api.val2(id).then((text) => this.showProgram(pre, text),
                       (e) => { pre.textContent = `No program: ${e.message}`; });
   }
@@ -446,7 +448,8 @@ export class JobView {
     box.append(h('h4', 'Presentation advice'),
                h('p', advice ? `Laying the parts out differently makes this figure buildable: ${advice.reason || ''}`
                              : 'The daemon did not say whether another layout would help; it can search for one.'),
-               button, body ? null : h('p.dim', `Not offered here: ${why}.`));
+               button);
+    if (!body) box.append(h('p.dim', `Not offered here: ${why}.`));
     card.append(box);
     if (advice && Array.isArray(advice.layout)) card.after(layoutCard(advice));
   }
