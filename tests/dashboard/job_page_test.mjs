@@ -168,6 +168,42 @@ export const tests = [
     },
   },
   {
+    name: 'a no-plan job without advice still offers it; an advise job without a layout says why',
+    timeoutMs: 90000,
+    async run(env) {
+      const {page, daemon} = env;
+      // The arch's advised layout given as the job's own layout, with no regrasp allowed: a
+      // custom layout, so the daemon runs no advice and the view has no advice object.
+      const first = await waitState(daemon, await submit(daemon, {figure: ADVISED_FIGURE}), ['no_plan']);
+      const layout = first.outcome.advice.layout;
+      const robot = {max_manipulations: 0};
+      const id = await submit(daemon, {figure: ADVISED_FIGURE, name: 'arch, laid out, no regrasp', layout, robot});
+      const job = await waitState(daemon, id, ['no_plan', 'succeeded']);
+      equal(job.state, 'no_plan', 'the arch without regrasps');
+      assert(!job.outcome.advice, `a custom layout carries no advice (${JSON.stringify(job.outcome.advice)})`);
+      await open(env, id, '[data-testid=advice-offer]');
+      assert(/did not say/.test(await page.textContent('[data-testid=advice-offer]')), 'the offer says advice was not run');
+      equal(await page.locator('[data-testid=layout]').count(), 0, 'no layout to draw');
+      await page.click('[data-action=plan-advised]');
+      const newId = await until('the new job', async () => {
+        const m = /^#\/jobs\/(.+)$/.exec(new URL(page.url()).hash);
+        return m && decodeURIComponent(m[1]) !== id ? decodeURIComponent(m[1]) : null;
+      });
+      const advised = await waitState(daemon, newId, ['succeeded', 'no_plan', 'failed', 'bored']);
+      equal(advised.outcome.advice.asked, true, 'the new job asked for advice');
+      equal(advised.request.robot.max_manipulations, 0, 'with the same robot');
+      if (advised.state === 'no_plan') {
+        await page.waitForSelector('[data-testid=advice-reason]');
+        const text = await page.textContent('[data-testid=advice-reason]');
+        assert(text.includes(advised.outcome.advice.reason), `the page gives the advice's reason (${text})`);
+        equal(await page.locator('[data-action=plan-advised]').count(), 0, 'no second offer');
+      } else {
+        await page.waitForSelector('[data-testid=layout]');
+      }
+      await axeClean(env, 'an advise job\'s page');
+    },
+  },
+  {
     name: 'plans are listed with their cost; a running job shows its progress bar or "unknown"',
     timeoutMs: 90000,
     async run(env) {
