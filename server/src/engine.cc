@@ -382,8 +382,12 @@ storage::CancelOutcome Engine::cancel(const std::string& id) {
   return out;
 }
 
+std::string Engine::worker_owner(int index) const {
+  return config_.worker_name + "/" + std::to_string(index);
+}
+
 void Engine::worker_loop(int index) {
-  const std::string owner = config_.worker_name + "/" + std::to_string(index);
+  const std::string owner = worker_owner(index);
   // Planning yields the CPU to the I/O and handler threads (Linux: a thread's own nice value):
   // with every worker planning, a probe or a status read is still answered at once.
   if (setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), kWorkerNice) != 0)

@@ -89,6 +89,11 @@ INSERT OR IGNORE INTO idempotency_keys (key, body_hash, job_id, answer, created_
   SELECT idem_key, COALESCE(idem_body, ''), id, 'created', created_at FROM jobs
   WHERE idem_key IS NOT NULL;
 )sql",
+    // issue 15: the window of GET /v1/stats reads jobs by the time they finished; the index
+    // covers every column it reads, so the request text is never opened.
+    R"sql(
+CREATE INDEX jobs_by_finished ON jobs(finished_at, state, created_at, started_at, source_job);
+)sql",
 };
 
 void exec(sqlite3* db, const char* sql) {

@@ -853,6 +853,18 @@ std::vector<double> Store::recent_plan_seconds(int n) const {
   return out;
 }
 
+std::vector<JobTimes> Store::finished_between(double since, double until) const {
+  Impl::Reader r(*impl_);
+  // Reads only the columns of the jobs_by_finished index (schema.cc): no row is opened.
+  Stmt s(r.db(),
+         "SELECT state, created_at, started_at, finished_at, source_job != '' FROM jobs "
+         "WHERE finished_at >= ? AND finished_at < ? AND finished_at > 0 ORDER BY finished_at");
+  s.bind(since).bind(until);
+  std::vector<JobTimes> out;
+  while (s.step()) out.push_back({s.text(0), s.real(1), s.real(2), s.real(3), s.integer(4) != 0});
+  return out;
+}
+
 bool Store::writable() {
   if (!impl_->disk_full) return true;
   std::lock_guard<std::mutex> lock(impl_->write_mutex);

@@ -119,6 +119,9 @@ class Engine {
   const EngineCounters& counters() const { return counters_; }
   const EngineConfig& config() const { return config_; }
   int running_jobs() const;
+  // The lease owner worker index uses in the store ("<worker_name>/<index>"): GET /v1/workers
+  // finds what each worker runs by it.
+  std::string worker_owner(int index) const;
 
  private:
   struct Running {

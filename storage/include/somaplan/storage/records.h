@@ -60,6 +60,14 @@ struct PlanRecord {
   std::string transform_json;
 };
 
+// When a finished job was submitted, started and finished, and how it ended: the rows the
+// window of GET /v1/stats reads (issue 15), without the request text.
+struct JobTimes {
+  std::string state;
+  double created_at = 0, started_at = 0, finished_at = 0;  // started_at 0: never started
+  bool from_cache = false;  // answered from another job's plans or outcome (source_job set)
+};
+
 // One fixed-position solution of a shape, as the final cells of each part (JSON text,
 // {"part name": [[x,y,z],...], ...}, in the frame of the job that found it).
 struct SolutionRecord {

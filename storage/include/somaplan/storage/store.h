@@ -230,6 +230,9 @@ class Store {
   int64_t count_cache_answered() const;
   // Planning durations (finished - started) of the last n jobs that ran the planner.
   std::vector<double> recent_plan_seconds(int n) const;
+  // Jobs that finished at or after since and before until, oldest finish first (issue 15: the
+  // daemon's throughput and latency over a window, from the store, so a restart loses none).
+  std::vector<JobTimes> finished_between(double since, double until) const;
   // "ok" when PRAGMA integrity_check says so, else its first message.
   std::string integrity_check() const;
   // False while writes fail for want of space: after a write failed with StoreFault::full and
