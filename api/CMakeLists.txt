@@ -15,7 +15,7 @@ file(READ ${SOMAPLAN_OPENAPI_FILE} SOMAPLAN_OPENAPI_JSON)
 configure_file(src/openapi_text.cc.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_text.cc @ONLY)
 
 add_library(somaplan_api STATIC ${CMAKE_CURRENT_BINARY_DIR}/openapi_text.cc src/http.cc src/job_request.cc src/job_spec.cc src/query.cc
-                                src/ranges.cc src/routes.cc src/static_files.cc
+                                src/queue_views.cc src/ranges.cc src/routes.cc src/static_files.cc
                                 src/views.cc)
 target_include_directories(somaplan_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(somaplan_api PUBLIC somaplan_sha256 somaplan_planner somaplan_storage

@@ -6,13 +6,16 @@ namespace {
 constexpr RouteInfo kRoutes[] = {
     {"POST", "/v1/jobs", RouteId::post_job, false, ""},
     {"GET", "/v1/jobs", RouteId::list_jobs, false, "state,limit,cursor,order"},
+    {"POST", "/v1/jobs:cancel", RouteId::cancel_jobs, false, ""},  // issue 15: bulk cancel
     {"GET", "/v1/jobs/{id}", RouteId::get_job, false, "wait"},
+    {"GET", "/v1/jobs/{id}/request", RouteId::job_request, false, ""},  // issue 15
     {"DELETE", "/v1/jobs/{id}", RouteId::delete_job, false, ""},
     {"GET", "/v1/shapes/{hash}/plans", RouteId::shape_plans, false, "limit,cursor"},
     {"GET", "/v1/shapes/{hash}/solutions", RouteId::shape_solutions, false, "limit,cursor"},
     {"GET", "/v1/plans/{id}", RouteId::get_plan, false, ""},
     {"GET", "/v1/plans/{id}/val2", RouteId::get_val2, false, "format"},
-    {"GET", "/v1/stats", RouteId::get_stats, false, ""},
+    {"GET", "/v1/stats", RouteId::get_stats, false, "window"},
+    {"GET", "/v1/workers", RouteId::list_workers, false, ""},  // issue 15
     {"GET", "/v1/figures", RouteId::list_figures, false, ""},
     {"GET", "/v1/openapi.json", RouteId::openapi, false, ""},
     {"GET", "/healthz", RouteId::healthz, true, ""},

@@ -186,7 +186,10 @@ json job_view(const storage::JobRecord& j, const std::vector<storage::PlanRecord
       {"error", j.error_json.empty() ? json(nullptr) : json::parse(j.error_json)},
       {"outcome", outcome},
       {"source_job", j.source_job.empty() ? json(nullptr) : json(j.source_job)},
-      {"links", {{"self", "/v1/jobs/" + j.id}, {"plans", "/v1/shapes/" + j.shape_hash + "/plans"}}},
+      {"links",
+       {{"self", "/v1/jobs/" + j.id},
+        {"plans", "/v1/shapes/" + j.shape_hash + "/plans"},
+        {"request", "/v1/jobs/" + j.id + "/request"}}},  // issue 15: to resubmit or clone
   };
   // Issue 15: the job's name and its request in brief; the job a cached answer came from.
   v["request"] = request_brief(j.request_json, plans != nullptr);

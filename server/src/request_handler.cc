@@ -11,6 +11,7 @@
 #include "somaplan/api/job_request.h"
 #include "somaplan/api/openapi_text.h"
 #include "somaplan/api/query.h"
+#include "somaplan/api/queue_views.h"
 #include "somaplan/api/sha256.h"
 #include "somaplan/api/static_files.h"
 #include "somaplan/api/views.h"
@@ -41,13 +42,6 @@ bool constant_time_equal(const std::string& a, const std::string& b) {
     diff |= x ^ y;
   }
   return diff == 0;
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t rank = static_cast<size_t>(std::ceil(q * v.size()));
-  return v[std::clamp<size_t>(rank, 1, v.size()) - 1];
 }
 
 // "sha-256=:<base64>:" (RFC 9530) of body.
@@ -286,6 +280,11 @@ Response delete_job(Ctx& c, const Request&, const Params& p) {
   return json_response(500, json::object());
 }
 
+// issue 15: the request a job was planned with, as a body for POST /v1/jobs (api/queue_views.h).
+Response job_request(Ctx& c, const Request&, const Params& p) {
+  return json_response(200, request_body(find_job(c, p.at("id")).request_json));
+}
+
 std::string checked_shape_hash(const Params& p) {
   const std::string& h = p.at("hash");
   if (!is_shape_hash(h))
@@ -369,7 +368,8 @@ Response list_figures(Ctx&, const Request&, const Params&) {
   return json_response(200, library_view());
 }
 
-Response get_stats(Ctx& c, const Request&, const Params&) {
+Response get_stats(Ctx& c, const Request& req, const Params&) {
+  const int window = window_seconds(req);
   auto& store = c.engine.store();
   const auto& k = c.engine.counters();
   json by_state = json::object();
@@ -405,7 +405,51 @@ Response get_stats(Ctx& c, const Request&, const Params&) {
                              {"retention", {{"pruned", k.pruned.load()}}},
                              {"http", {{"responses", http}}},
                              {"uptime_s", c.api.uptime_s()},
-                             {"draining", c.api.draining()}});
+                             {"draining", c.api.draining()},
+                             {"window", [&] {  // issue 15: from the store's job timestamps
+                                const double now = unix_now();
+                                return stats_window_view(store.finished_between(now - window, now),
+                                                         window, now);
+                              }()}});
+}
+
+// ---- queue operations (issue 15; api/queue_views.h) ----
+
+Response list_workers(Ctx& c, const Request&, const Params&) {
+  std::vector<std::string> owners;
+  for (int i = 0; i < c.engine.config().workers; ++i) owners.push_back(c.engine.worker_owner(i));
+  storage::JobFilter running;
+  running.state = storage::kRunning;
+  running.limit = 10000;  // running jobs are at most the workers of every daemon on the file
+  return json_response(200, workers_view(owners, c.engine.store().jobs(running), unix_now()));
+}
+
+// One DELETE /v1/jobs/{id} per id, in order, each on its own: a job that finished meanwhile is
+// "finished", the others are still cancelled.
+Response cancel_jobs(Ctx& c, const Request& req, const Params&) {
+  if (lower(req.header("content-type")).rfind("application/json", 0) != 0)
+    throw ApiError(415, "unsupported_media_type",
+                   "the body must be JSON: send Content-Type: application/json",
+                   {{"content_type", req.header("content-type")}});
+  std::vector<CancelLine> lines;
+  for (const std::string& id : parse_bulk_cancel(req.body)) {
+    const auto out = c.engine.cancel(id);
+    switch (out.kind) {
+      case storage::CancelKind::not_found:
+        lines.push_back({id, "not_found", 404, ""});
+        break;
+      case storage::CancelKind::cancelled:
+        lines.push_back({id, "cancelled", 200, out.job.state});
+        break;
+      case storage::CancelKind::requested:
+        lines.push_back({id, "requested", 202, out.job.state});
+        break;
+      case storage::CancelKind::finished:
+        lines.push_back({id, "finished", 409, out.job.state});
+        break;
+    }
+  }
+  return json_response(200, bulk_cancel_view(lines));
 }
 
 Response get_healthz(Ctx&, const Request&, const Params&) {
@@ -519,6 +563,12 @@ Handler handler_of(RouteId id) {
       return get_stats;
     case RouteId::list_figures:
       return list_figures;
+    case RouteId::cancel_jobs:
+      return cancel_jobs;
+    case RouteId::job_request:
+      return job_request;
+    case RouteId::list_workers:
+      return list_workers;
     case RouteId::healthz:
       return get_healthz;
     case RouteId::readyz:

@@ -21,6 +21,9 @@ enum class RouteId {
   get_val2,
   get_stats,
   list_figures,  // issue 15
+  cancel_jobs,   // issue 15: POST /v1/jobs:cancel
+  job_request,   // issue 15: GET /v1/jobs/{id}/request
+  list_workers,  // issue 15
   healthz,
   readyz,
   metrics,
