@@ -28,3 +28,14 @@ add_test(NAME dashboard_browser
 # 77: no Chromium on this machine. The browser and the daemon's worker want both cores.
 set_tests_properties(dashboard_browser PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 PROCESSORS 2
                      LABELS "dashboard;browser;slow")
+
+# Issue 15 item 6, queue operations (workers panel, bulk cancel, resubmit and clone, the last
+# hour): the same runner with its own daemon and cases.
+add_test(NAME dashboard_queue
+         COMMAND ${SOMAPLAN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/run.mjs --suite queue_test.mjs
+                 --daemon $<TARGET_FILE:somaplan-daemon>
+                 --dashboard ${SOMAPLAN_DASHBOARD_OUT}
+                 --node-modules ${SOMAPLAN_DASHBOARD_NODE_MODULES}
+                 --out ${CMAKE_BINARY_DIR}/dashboard-queue-test)
+set_tests_properties(dashboard_queue PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 PROCESSORS 2
+                     LABELS "dashboard;browser;slow")

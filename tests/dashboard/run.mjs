@@ -5,12 +5,12 @@
 //
 //   node tests/dashboard/run.mjs --daemon build/bin/somaplan-daemon --dashboard build/dashboard \
 //        --node-modules build/dashboard-stage/node_modules --out build/dashboard-test [--only cube]
+//        [--suite queue_test.mjs]   (another file of cases, beside this one; default dashboard_test.mjs)
 //
 // Exit status: 0 all passed, 1 a test failed, 77 no browser here (ctest reports it skipped).
 import {createRequire} from 'node:module';
 import fs from 'node:fs';
 import path from 'node:path';
-import {tests} from './dashboard_test.mjs';
 import {Daemon, launchBrowser, sleep} from './harness.mjs';
 
 function args() {
@@ -27,6 +27,7 @@ function args() {
 
 async function main() {
   const a = args();
+  const {tests} = await import(new URL(a.suite || 'dashboard_test.mjs', import.meta.url).href);
   fs.mkdirSync(a.out, {recursive: true});
   for (const f of fs.readdirSync(a.out)) if (/^fail-.*\.png$/.test(f)) fs.rmSync(path.join(a.out, f));
   if (!fs.existsSync(a.chromium)) {

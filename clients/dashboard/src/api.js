@@ -114,7 +114,9 @@ async function errorOf(res) {
 // The calls themselves: thin, named after the routes.
 export const api = {
   health: () => request('GET', '/healthz', undefined, {as: 'text', timeoutMs: 3000}),
-  stats: () => request('GET', '/v1/stats'),
+  // With window (seconds), the "window" object covers that much; without, the last hour.
+  stats: (window) => request('GET', window ? `/v1/stats?window=${window}` : '/v1/stats'),
+  workers: () => request('GET', '/v1/workers'),
   figures: () => request('GET', '/v1/figures'),
   listJobs: ({state, limit = 100, cursor, order} = {}) => {
     const q = new URLSearchParams();
@@ -141,6 +143,10 @@ export const api = {
   job: (id) => request('GET', `/v1/jobs/${encodeURIComponent(id)}`),
   submit: (body) => request('POST', '/v1/jobs', body),
   cancel: (id) => request('DELETE', `/v1/jobs/${encodeURIComponent(id)}`),
+  // One DELETE per id on the daemon's side, each answered in results (docs/api.md).
+  cancelMany: (ids) => request('POST', '/v1/jobs:cancel', {ids}),
+  // The job's request as a body POST /v1/jobs takes again (resubmit, clone with edits).
+  jobRequest: (id) => request('GET', `/v1/jobs/${encodeURIComponent(id)}/request`),
   shapePlans: (hash) => request('GET', `/v1/shapes/${encodeURIComponent(hash)}/plans`),
   plan: (id) => request('GET', `/v1/plans/${encodeURIComponent(id)}`),
   val2: (id, format) =>

@@ -1,8 +1,12 @@
-// The home page: the job list with live state, filters by state, cancel; the submit form beside.
+// The home page: the job list with live state, filters by state, search and sort, cancel (one
+// job, or the selected ones at once), resubmit and clone; the workers and the last hour above
+// it; the submit form beside.
 
 import {api} from './api.js';
 import {h, clear, clock, duration, number} from './dom.js';
 import {SubmitForm} from './submit_view.js';
+import {WorkersPanel} from './workers_panel.js';
+import {StatsPanel} from './stats_panel.js';
 
 export const STATES = ['queued', 'running', 'succeeded', 'no_plan', 'bored', 'failed', 'cancelled'];
 const ACTIVE = new Set(['queued', 'running']);
@@ -74,9 +78,23 @@ function elapsed(job) {
   return typeof t.total_s === 'number' ? t.total_s : null;
 }
 
+// What a bulk cancel did, in a sentence: "2 cancelled, 1 asked to stop, 1 had finished".
+export function bulkCancelSummary(body) {
+  const c = (body && body.counts) || {};
+  const out = [];
+  if (c.cancelled) out.push(`${c.cancelled} cancelled`);
+  if (c.requested) out.push(`${c.requested} running ${c.requested === 1 ? 'job' : 'jobs'} asked to stop`);
+  if (c.finished) out.push(`${c.finished} had finished`);
+  if (c.not_found) out.push(`${c.not_found} not found`);
+  return out.join(', ') || 'nothing to cancel';
+}
+
 export class HomeView {
-  constructor(app) {
+  constructor(app, {cloneOf = null} = {}) {
     this.app = app;
+    this.selected = new Set();  // ids of active jobs ticked for a bulk cancel
+    this.workers = new WorkersPanel();
+    this.hour = new StatsPanel();
     this.filter = sessionStorage.getItem('somaplan.filter') || '';
     this.jobs = null;
     this.submit = new SubmitForm(app, (job) => this.onSubmitted(job));
@@ -99,17 +117,82 @@ export class HomeView {
                                        this.renderJobs();
                                      }},
                      Object.entries(SORTS).map(([k, v]) => h('option', {value: k, selected: k === this.sort}, v.label)));
+    this.selectAll = h('input', {type: 'checkbox', dataset: {testid: 'select-all'},
+                                 onchange: () => {
+                                   const active = this.shown().filter((j) => ACTIVE.has(j.state));
+                                   if (this.selectAll.checked) for (const j of active) this.selected.add(j.id);
+                                   else this.selected.clear();
+                                   this.renderJobs();
+                                 }});
+    this.bulkCount = h('span.bulk-count', {dataset: {testid: 'bulk-count'}});
+    this.bulkCancel = h('button.small.danger', {type: 'button', dataset: {testid: 'bulk-cancel'},
+                                                onclick: () => this.cancelSelected()}, 'Cancel selected');
+    this.bulk = h('div.bulk', {hidden: true, role: 'region', 'aria-label': 'Selected jobs'},
+                  this.bulkCount, this.bulkCancel,
+                  h('button.small', {type: 'button', onclick: () => { this.selected.clear(); this.renderJobs(); }}, 'Clear'));
     this.el = h('div.home',
-        h('section.card.jobs', {'aria-label': 'Jobs'},
-          h('div.card-head', h('h2', 'Jobs'), this.filters),
-          h('div.list-tools', this.search, this.sortSel),
-          h('table.jobs-table', {dataset: {testid: 'jobs'}},
-            h('thead', h('tr', h('th', 'Job'), h('th', 'Target'), h('th', 'State'), h('th', 'Stage / progress'),
-                          h('th', 'Submitted'), h('th.num', 'Time'), h('th', h('span.sr-only', 'Actions')))),
-            this.tbody),
-          this.note),
+        h('div.home-main',
+          h('div.queue-panels', this.workers.el, this.hour.el),
+          h('section.card.jobs', {'aria-label': 'Jobs'},
+            h('div.card-head', h('h2', 'Jobs'), this.filters),
+            h('div.list-tools', this.search, this.sortSel,
+              h('label.select-all', this.selectAll, ' select all queued and running')),
+            this.bulk,
+            h('table.jobs-table', {dataset: {testid: 'jobs'}},
+              h('thead', h('tr', h('th.pick', h('span.sr-only', 'Select')), h('th', 'Job'), h('th', 'Target'), h('th', 'State'),
+                            h('th', 'Stage / progress'), h('th', 'Submitted'), h('th.num', 'Time'),
+                            h('th', h('span.sr-only', 'Actions')))),
+              this.tbody),
+            this.note,
+            h('p.dim.small-text.keys', 'On a focused row: ', h('kbd', 'x'), ' selects it, ', h('kbd', 'c'),
+              ' clones it, ', h('kbd', 'r'), ' resubmits it.'))),
         this.submit.el);
     this.renderFilters();
+    if (cloneOf) this.submit.cloneFrom(cloneOf);
+  }
+
+  onStats(s) {
+    if (s && s.window) this.hour.update(s.window);
+  }
+
+  async cancelSelected() {
+    const ids = [...this.selected];
+    if (!ids.length) return;
+    this.bulkCancel.disabled = true;
+    try {
+      const r = await api.cancelMany(ids);
+      this.app.toast(`Bulk cancel: ${bulkCancelSummary(r)}.`);
+      this.selected.clear();
+    } catch (err) {
+      this.app.toast(`Bulk cancel failed: ${err.message}`);
+    } finally {
+      this.bulkCancel.disabled = false;
+    }
+    this.dirty = true;
+    this.app.refreshNow();
+  }
+
+  // The job's request, posted again as it is: a finished job's identical request is answered by
+  // that job (existing); a cancelled or failed one's makes a new job.
+  async resubmit(job) {
+    try {
+      const body = await api.jobRequest(job.id);
+      const r = await api.submit(body);
+      this.app.toast(r.disposition === 'existing' && r.id === job.id
+        ? `The same request is job ${job.id} itself: nothing new to run.`
+        : `Resubmitted as job ${r.id}${r.disposition && r.disposition !== 'created' ? ` (${r.disposition.replace('_', ' ')})` : ''}.`);
+    } catch (err) {
+      this.app.toast(`Resubmit failed: ${err.message}`);
+    }
+    this.dirty = true;
+    this.app.refreshNow();
+  }
+
+  toggle(job) {
+    if (!ACTIVE.has(job.state)) return;
+    if (this.selected.has(job.id)) this.selected.delete(job.id);
+    else this.selected.add(job.id);
+    this.renderJobs();
   }
 
   renderFilters() {
@@ -142,7 +225,9 @@ export class HomeView {
   async refresh() {
     const filter = this.filter;
     this.polls = (this.polls || 0) + 1;
-    const [queued, running] = await Promise.all([api.newestJobs({state: 'queued'}), api.newestJobs({state: 'running'})]);
+    const [queued, running, workers] = await Promise.all([
+      api.newestJobs({state: 'queued'}), api.newestJobs({state: 'running'}), api.workers().catch(() => null)]);
+    if (workers) this.workers.update(workers);
     const active = new Map([...jobsOf(queued), ...jobsOf(running)].map((j) => [j.id, j]));
     const changed = !this.activeIds || active.size !== this.activeIds.size ||
                     [...active.keys()].some((id) => !this.activeIds.has(id));
@@ -179,7 +264,17 @@ export class HomeView {
       const open = () => { location.hash = `#/jobs/${encodeURIComponent(job.id)}`; };
       // One Tab stop per row (its link); cancel is reached by mouse here, by keyboard on the
       // job's own page.
-      const cancel = ACTIVE.has(job.state) ? h('button.small.danger', {
+      const active = ACTIVE.has(job.state);
+      const pick = active ? h('input', {type: 'checkbox', tabindex: -1, checked: this.selected.has(job.id),
+                                        'aria-label': `Select job ${job.id}`, dataset: {action: 'select'},
+                                        onclick: (e) => e.stopPropagation(),
+                                        onchange: () => this.toggle(job)}) : null;
+      const act = (label, action, f, title) => h('button.small', {type: 'button', tabindex: -1, title, dataset: {action},
+                                                                  onclick: (e) => { e.stopPropagation(); f(); }}, label);
+      const resubmit = act('Resubmit', 'resubmit', () => this.resubmit(job), 'Submit the same request again');
+      const clone = act('Clone', 'clone', () => { location.hash = `#/clone/${encodeURIComponent(job.id)}`; },
+                        'Open the submit form filled in with this request, to edit');
+      const cancel = active ? h('button.small.danger', {
         title: 'Cancel this job',
         tabindex: -1,
         dataset: {action: 'cancel'},
@@ -195,8 +290,15 @@ export class HomeView {
           this.app.refreshNow();
         },
       }, 'Cancel') : null;
-      this.tbody.append(h('tr.job-row', {dataset: {id: job.id, state: job.state}, onclick: open},
-          h('td.mono', {dataset: {label: 'Job'}}, h('a', {href: `#/jobs/${encodeURIComponent(job.id)}`}, String(job.id))),
+      const keys = (e) => {
+        if (e.altKey || e.ctrlKey || e.metaKey) return;
+        if (e.key === 'x') { e.preventDefault(); this.toggle(job); this.focusRow(job.id); }
+        else if (e.key === 'c') { e.preventDefault(); clone.click(); }
+        else if (e.key === 'r') { e.preventDefault(); resubmit.click(); }
+      };
+      this.tbody.append(h(`tr.job-row${this.selected.has(job.id) ? '.selected' : ''}`, {dataset: {id: job.id, state: job.state}, onclick: open},
+          h('td.pick', pick),
+          h('td.mono', {dataset: {label: 'Job'}}, h('a', {href: `#/jobs/${encodeURIComponent(job.id)}`, onkeydown: keys}, String(job.id))),
           h('td.target', {dataset: {label: 'Target'}}, h('span.job-name', {dataset: {testid: 'job-name'}}, jobTitle(job)),
             cachedMark(job), h('div.dim.small-text', requestBrief(job))),
           h('td', {dataset: {label: 'State'}}, stateBadge(job.state)),
@@ -205,14 +307,28 @@ export class HomeView {
             job.cancel_requested && ACTIVE.has(job.state) ? h('span.tagline.inline', ' · cancel requested') : null),
           h('td.dim.nowrap', {dataset: {label: 'Submitted'}}, clock((job.timings || {}).created_at || job.created_at)),
           h('td.num.nowrap', {dataset: {label: 'Time'}}, duration(elapsed(job))),
-          h('td.actions', cancel)));
+          h('td.actions', cancel, resubmit, clone)));
     }
+    // Selection holds only jobs still active and shown.
+    const activeShown = new Set(jobs.filter((j) => ACTIVE.has(j.state)).map((j) => j.id));
+    for (const id of [...this.selected]) if (!activeShown.has(id)) this.selected.delete(id);
+    for (const box of this.tbody.querySelectorAll('input[data-action=select]'))
+      box.checked = this.selected.has(box.closest('tr').dataset.id);
+    this.selectAll.checked = activeShown.size > 0 && this.selected.size === activeShown.size;
+    this.selectAll.disabled = activeShown.size === 0;
+    this.bulk.hidden = this.selected.size === 0;
+    this.bulkCount.textContent = `${this.selected.size} selected`;
     const n = (this.jobs || []).length;
     this.note.textContent = jobs.length ?
         [this.total > n ? `The newest ${n} of ${this.total} jobs.` : '',
          jobs.length < n ? `${jobs.length} match the search.` : ''].filter(Boolean).join(' ') :
         (this.query.trim() && n ? 'No job matches the search.' :
          this.filter ? `No ${this.filter.replace('_', ' ')} jobs.` : 'No jobs yet: submit one.');
+  }
+
+  focusRow(id) {
+    const a = this.tbody.querySelector(`tr.job-row[data-id="${CSS.escape(id)}"] td.mono a`);
+    if (a) a.focus();
   }
 
   destroy() {

@@ -1,5 +1,6 @@
 // The dashboard shell: header with the daemon's stats, the connection banner, the token field,
-// and a hash router between the home page (#/) and one job (#/jobs/<id>).
+// and a hash router between the home page (#/), one job (#/jobs/<id>), and the home page with the
+// submit form filled in from a job's request (#/clone/<id>, "clone with edits").
 //
 // One poll loop drives everything: about once a second it refreshes the header's stats and the
 // current view. When the daemon goes away the loop keeps going (that is the reconnect), the
@@ -92,8 +93,10 @@ class App {
 
   route() {
     const m = /^#\/jobs\/(.+)$/.exec(location.hash);
+    const clone = /^#\/clone\/(.+)$/.exec(location.hash);
     if (this.view) this.view.destroy();
-    this.view = m ? new JobView(this, decodeURIComponent(m[1])) : new HomeView(this);
+    this.view = m ? new JobView(this, decodeURIComponent(m[1]))
+                  : new HomeView(this, {cloneOf: clone ? decodeURIComponent(clone[1]) : null});
     clear(this.main).append(this.view.el);
     document.title = m ? `Job ${decodeURIComponent(m[1]).slice(0, 12)} — somaplan` : 'somaplan';
     this.refreshNow();
@@ -131,6 +134,7 @@ class App {
       throw e;
     }
     this.stats.classList.remove('stale');
+    if (this.view && this.view.onStats) this.view.onStats(s);  // the list page's last hour
     clear(this.stats);
     const pill = (label, v, cls = '') => h(`span.pill${cls}`, {dataset: {stat: label}}, h('span.v', number(v)), ` ${label}`);
     const q = s.queue_depth ?? s.queued ?? (s.jobs && s.jobs.queued);

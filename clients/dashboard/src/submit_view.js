@@ -7,6 +7,7 @@ import {h, clear} from './dom.js';
 import {parseLayers, faceConnected, lineOfWhere} from './shape_text.js';
 import {createView} from './view3d.js';
 import {TARGET_COLOR} from './colors.js';
+import {cellsToLayers} from './cells_text.js';
 
 const SAMPLE = `###
 ###
@@ -41,6 +42,7 @@ export class SubmitForm {
     this.previewNote = h('div.preview-note');
     this.errorBox = h('div.error-box', {hidden: true, role: 'alert', dataset: {testid: 'submit-error'}});
     this.result = h('div.submit-result');
+    this.cloneNote = h('div.clone-note', {hidden: true, role: 'status', dataset: {testid: 'clone-note'}});
 
     this.figureSelect = h('select', {id: 'figure', onchange: () => this.updatePreview()});
     this.figureInput = h('input', {id: 'figure-name', type: 'text', value: 'cube', hidden: true,
@@ -60,6 +62,7 @@ export class SubmitForm {
         this.text);
     this.el = h('section.card.submit', {'aria-label': 'Submit a job'},
         h('div.card-head', h('h2', 'New job'), this.tabs),
+        this.cloneNote,
         h('form', {onsubmit: (e) => { e.preventDefault(); this.send(); }},
           this.figurePane, this.layersPane,
           h('div.preview-wrap', this.canvas, this.previewNote),
@@ -72,6 +75,45 @@ export class SubmitForm {
     window.addEventListener('somaplan-token', this.onToken);
     this.renderTabs();
     this.loadFigures();
+  }
+
+  // "Clone with edits": the form filled in with job id's request (GET /v1/jobs/{id}/request): a
+  // library figure in the figure tab, any other shape as layers, the rest of the request (name,
+  // parts, layout, robot, options) as the extra JSON. Submitted unedited it is the same request.
+  async cloneFrom(id) {
+    let body;
+    try {
+      body = await api.jobRequest(id);
+    } catch (e) {
+      this.showError(e);
+      return;
+    }
+    const {figure, shape, shape_text: text, ...rest} = body || {};
+    let note = '';
+    if (figure) {
+      this.mode = 'figure';
+      localStorage.setItem('somaplan.submit.figure', figure);
+      this.figureInput.value = figure;
+      if (this.figures && this.figures.length) this.figureSelect.value = figure;
+    } else {
+      this.mode = 'layers';
+      if (text !== undefined) this.text.value = text;
+      else {
+        const {text: layers, moved} = cellsToLayers((shape && shape.cells) || shape || []);
+        this.text.value = layers;
+        if (moved) note = ` The shape is moved by (${moved.join(', ')}) so that no coordinate is negative: it plans the same.`;
+      }
+      this.saveText();
+    }
+    localStorage.setItem('somaplan.submit.mode', this.mode);
+    this.extra.value = Object.keys(rest).length ? JSON.stringify(rest, null, 1) : '';
+    if (this.extra.value) this.extra.closest('details').open = true;
+    this.cloneNote.textContent = `Cloned from job ${id}: edit, then plan it. Unedited it is the same request.${note}`;
+    this.cloneNote.hidden = false;
+    this.renderTabs();
+    this.hideError();
+    this.updatePreview();
+    this.submitButton.focus();
   }
 
   saveText() {
