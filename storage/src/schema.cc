@@ -95,6 +95,11 @@ INSERT OR IGNORE INTO idempotency_keys (key, body_hash, job_id, answer, created_
 ALTER TABLE jobs ADD COLUMN best_proven INTEGER NOT NULL DEFAULT 0;
 ALTER TABLE jobs ADD COLUMN work_fraction REAL NOT NULL DEFAULT -1;
 )sql",
+    // issue 15: the window of GET /v1/stats reads jobs by the time they finished; the index
+    // covers every column it reads, so the request text is never opened.
+    R"sql(
+CREATE INDEX jobs_by_finished ON jobs(finished_at, state, created_at, started_at, source_job);
+)sql",
 };
 
 void exec(sqlite3* db, const char* sql) {

@@ -43,3 +43,14 @@ if(TARGET adept-sim)
   set_tests_properties(dashboard_job_browser PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 PROCESSORS 2
                        LABELS "dashboard;browser;slow")
 endif()
+
+# Issue 15 item 6, queue operations (workers panel, bulk cancel, resubmit and clone, the last
+# hour): the same runner with its own daemon and cases.
+add_test(NAME dashboard_queue
+         COMMAND ${SOMAPLAN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/run.mjs --suite queue_test.mjs
+                 --daemon $<TARGET_FILE:somaplan-daemon>
+                 --dashboard ${SOMAPLAN_DASHBOARD_OUT}
+                 --node-modules ${SOMAPLAN_DASHBOARD_NODE_MODULES}
+                 --out ${CMAKE_BINARY_DIR}/dashboard-queue-test)
+set_tests_properties(dashboard_queue PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 PROCESSORS 2
+                     LABELS "dashboard;browser;slow")

@@ -5,7 +5,8 @@
 //
 //   node tests/dashboard/run.mjs --daemon build/bin/somaplan-daemon --dashboard build/dashboard \
 //        --node-modules build/dashboard-stage/node_modules --out build/dashboard-test [--only cube]
-//        [--suite job_page_test.mjs --adept-sim build/bin/adept-sim]
+//        [--suite job_page_test.mjs --adept-sim build/bin/adept-sim]   (another file of cases,
+//        beside this one; default dashboard_test.mjs)
 //
 // Exit status: 0 all passed, 1 a test failed, 77 no browser here (ctest reports it skipped).
 import {createRequire} from 'node:module';
