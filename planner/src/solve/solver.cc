@@ -145,6 +145,7 @@ class Search {
       work(workers[0]);
     } else {
       std::vector<std::thread> pool;
+      pool.reserve(threads);
       for (int i = 0; i < threads; ++i) pool.emplace_back(work, std::ref(workers[i]));
       for (auto& t : pool) t.join();
     }
