@@ -26,6 +26,9 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+# The one option parser of the four binaries (header-only; Debian's libcli11-dev). Only the
+# executables use it, so the installed package config does not ask for it.
+find_package(CLI11 2.1 CONFIG REQUIRED)
 
 # The source tree's data (figure library) is found at run time relative to this.
 set(SOMAPLAN_DATA_DIR "${PROJECT_SOURCE_DIR}/data" CACHE PATH "Shipped data")

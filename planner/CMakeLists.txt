@@ -17,4 +17,4 @@ add_library(somaplan::planner ALIAS somaplan_planner)
 # The command-line tool: one file per subcommand under cli/.
 file(GLOB SOMAPLAN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(somaplan ${SOMAPLAN_CLI_SOURCES})
-target_link_libraries(somaplan PRIVATE somaplan_planner)
+target_link_libraries(somaplan PRIVATE somaplan_planner CLI11::CLI11)

@@ -6,6 +6,7 @@
 // exit 2 for bad input.
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "assembly_args.h"
@@ -19,13 +20,11 @@ namespace somaplan::cli {
 
 namespace {
 
-const char* kAdviseUsage =
-    "usage: somaplan advise --shape NAME|--shape-file F [--parts NAME|--parts-file F]\n"
-    "                       [--robot F] [--no-boredom] [--json]\n"
-    "  --json        the advised layout as JSON, the form `somaplan plan --layout F` reads\n"
-    "  --no-boredom  complete search: no job deadline\n"
-    "exit 0 with a layout, 1 when no layout makes the figure assemblable (reason on stderr),\n"
-    "2 for bad input.\n";
+struct AdviseCommandOptions {
+  AssemblyOptions problem;
+  AdviceOptions advice;
+  bool json = false;
+};
 
 // The pose as a small layered drawing: one row per y (far side first), layers side by side,
 // bottom layer first (the layered text format, laid out horizontally).
@@ -72,32 +71,10 @@ void print_table(const Advice& a, const PoseTables& t, const PlanResult& planned
   }
 }
 
-}  // namespace
-
-int advise_command(const Args& args) {
-  Args mine;
-  bool json = false;
-  AdviceOptions options;
-  for (const std::string& a : args) {
-    if (a == "--help" || a == "-h") {
-      std::fputs(kAdviseUsage, stdout);
-      return 0;
-    }
-    if (a == "--json")
-      json = true;
-    else if (a == "--no-boredom")
-      options.boredom = false;
-    else if (a == "--layout")
-      throw InputError("usage", a, "advise searches the layouts itself; --layout is for plan");
-    else
-      mine.push_back(a);
-  }
-  AssemblyProblem problem;
-  const std::vector<std::string> rest = parse_assembly_problem(mine, &problem);
-  if (!rest.empty()) {
-    std::fputs(kAdviseUsage, stderr);
-    throw InputError("usage", rest[0], "unknown option '" + rest[0] + "'");
-  }
+int run_advise(const AdviseCommandOptions& o) {
+  const AssemblyProblem problem = load_assembly_problem(o.problem);
+  const AdviceOptions& options = o.advice;
+  const bool json = o.json;
   const PoseTables tables = build_pose_tables(problem.parts, problem.robot);
   const Advice a = advise(problem.target, tables, options, nullptr);
   if (a.status != AdviceStatus::defaults_work && a.status != AdviceStatus::advised) {
@@ -129,6 +106,17 @@ int advise_command(const Args& args) {
       static_cast<unsigned long long>(best.stats.solution_index), a.seconds,
       static_cast<unsigned long long>(a.solutions_examined));
   return 0;
+}
+
+}  // namespace
+
+Run advise_command(CLI::App& cmd) {
+  auto o = std::make_shared<AdviseCommandOptions>();
+  add_assembly_options(cmd, o->problem, /*with_layout=*/false);  // advise searches the layouts
+  cmd.add_flag("--no-boredom{false}", o->advice.boredom, "complete search: no job deadline");
+  cmd.add_flag("--json", o->json,
+               "the advised layout as JSON, the form `somaplan plan --layout F` reads");
+  return [o] { return run_advise(*o); };
 }
 
 }  // namespace somaplan::cli

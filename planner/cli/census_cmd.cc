@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "assembly_args.h"
@@ -14,30 +15,14 @@ namespace somaplan::cli {
 
 namespace {
 
-const char* kCensusUsage =
-    "usage: somaplan census --shape NAME|--shape-file F [--parts NAME|--parts-file F]\n"
-    "                       [--layout F] [--robot F] [--json]\n";
-
-}  // namespace
-
-int census_command(const Args& args) {
-  for (const std::string& a : args) {
-    if (a == "--help" || a == "-h") {
-      std::fputs(kCensusUsage, stdout);
-      return 0;
-    }
-  }
-  AssemblyProblem problem;
-  std::vector<std::string> rest = parse_assembly_problem(args, &problem);
+struct CensusOptions {
+  AssemblyOptions problem;
   bool json = false;
-  for (const std::string& a : rest) {
-    if (a == "--json")
-      json = true;
-    else {
-      std::fputs(kCensusUsage, stderr);
-      throw InputError("usage", a, "unknown option '" + a + "'");
-    }
-  }
+};
+
+int run_census(const CensusOptions& o) {
+  const AssemblyProblem problem = load_assembly_problem(o.problem);
+  const bool json = o.json;
   PlanControl control;
   Census c;
   {
@@ -88,6 +73,15 @@ int census_command(const Args& args) {
       static_cast<unsigned long long>(c.nodes), static_cast<unsigned long long>(c.solver_nodes),
       c.seconds, c.regrasp_seconds, c.ordering_seconds);
   return 0;
+}
+
+}  // namespace
+
+Run census_command(CLI::App& cmd) {
+  auto o = std::make_shared<CensusOptions>();
+  add_assembly_options(cmd, o->problem);
+  cmd.add_flag("--json", o->json, "the counts as JSON");
+  return [o] { return run_census(*o); };
 }
 
 }  // namespace somaplan::cli

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -17,13 +18,12 @@
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: somaplan check PLAN.json [--json]\n"
-    "\n"
-    "Replays the plan against RULES.md and prints OK (exit 0) or the first broken rule (exit 1).\n"
-    "PLAN.json may be '-' for standard input, and may hold an array of plans (one verdict line\n"
-    "each, exit 1 if any is refused). A malformed plan is an input error (exit 2).\n"
-    "  --json   print the verdict as JSON: {\"ok\": true} or {\"ok\": false, \"violation\": ...}\n";
+using namespace somaplan;
+
+struct CheckOptions {
+  std::string path;
+  bool json = false;
+};
 
 nlohmann::json read_json(const std::string& path) {
   std::string text;
@@ -45,32 +45,9 @@ nlohmann::json read_json(const std::string& path) {
   }
 }
 
-}  // namespace
-
-int somaplan::cli::check_command(const Args& args) {
-  std::string path;
-  bool as_json = false;
-  for (const std::string& a : args) {
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (a == "--json") {
-      as_json = true;
-    } else if (a.size() > 1 && a[0] == '-') {
-      std::fprintf(stderr, "somaplan check: unknown option '%s'\n%s", a.c_str(), kUsage);
-      return 2;
-    } else if (path.empty()) {
-      path = a;
-    } else {
-      std::fprintf(stderr, "somaplan check: more than one plan file given\n%s", kUsage);
-      return 2;
-    }
-  }
-  if (path.empty()) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+int run_check(const CheckOptions& o) {
+  const std::string& path = o.path;
+  const bool as_json = o.json;
   const nlohmann::json doc = read_json(path);
   if (!doc.is_array()) {
     const Plan plan = plan_from_json(doc);  // InputError: main prints it, exit 2
@@ -105,4 +82,18 @@ int somaplan::cli::check_command(const Args& args) {
   }
   if (as_json) std::printf("%s\n", verdicts.dump(2).c_str());
   return all_ok ? 0 : 1;
+}
+
+}  // namespace
+
+somaplan::cli::Run somaplan::cli::check_command(CLI::App& cmd) {
+  auto o = std::make_shared<CheckOptions>();
+  cmd.footer(
+      "Replays the plan against RULES.md and prints OK (exit 0) or the first broken rule (exit 1).\n"
+      "PLAN.json may hold an array of plans (one verdict line each, exit 1 if any is refused).\n"
+      "A malformed plan is an input error (exit 2).");
+  cmd.add_option("PLAN.json", o->path, "the plan, or - for standard input")->required();
+  cmd.add_flag("--json", o->json,
+               "print the verdict as JSON: {\"ok\": true} or {\"ok\": false, \"violation\": ...}");
+  return [o] { return run_check(*o); };
 }

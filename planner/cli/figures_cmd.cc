@@ -2,6 +2,7 @@
 // and figure with its volume, published count and source; with NAME, that figure (or puzzle)
 // drawn as layered text (docs/input-formats.md).
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -15,13 +16,10 @@ namespace {
 
 using namespace somaplan;
 
-constexpr const char* kUsage =
-    "usage: somaplan figures [NAME] [--json]\n"
-    "\n"
-    "Lists the shipped puzzles (part sets) and figures (targets) with their volumes, published\n"
-    "numbers of solutions and sources. With NAME, draws that figure as layered text (bottom\n"
-    "layer first, far row first) or lists that puzzle's parts. Names are case-insensitive.\n"
-    "  --json   the same as JSON (cells included)\n";
+struct FiguresOptions {
+  std::string name;
+  bool json = false;
+};
 
 nlohmann::json count_json(const PublishedCount& c) {
   return {{"value", c.value}, {"kind", to_string(c.kind)}, {"source", c.source}};
@@ -110,25 +108,13 @@ int show(const std::string& name, bool as_json) {
 
 }  // namespace
 
-int somaplan::cli::figures_command(const Args& args) {
-  bool as_json = false;
-  std::string name;
-  for (const std::string& a : args) {
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (a == "--json") {
-      as_json = true;
-    } else if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "somaplan figures: unknown option '%s'\n%s", a.c_str(), kUsage);
-      return 2;
-    } else if (name.empty()) {
-      name = a;
-    } else {
-      std::fprintf(stderr, "somaplan figures: more than one name\n%s", kUsage);
-      return 2;
-    }
-  }
-  return name.empty() ? list(as_json) : show(name, as_json);
+somaplan::cli::Run somaplan::cli::figures_command(CLI::App& cmd) {
+  auto o = std::make_shared<FiguresOptions>();
+  cmd.footer(
+      "Lists the shipped puzzles (part sets) and figures (targets) with their volumes, published\n"
+      "numbers of solutions and sources. With NAME, draws that figure as layered text (bottom\n"
+      "layer first, far row first) or lists that puzzle's parts. Names are case-insensitive.");
+  cmd.add_option("NAME", o->name, "a figure or puzzle");
+  cmd.add_flag("--json", o->json, "the same as JSON (cells included)");
+  return [o] { return o->name.empty() ? list(o->json) : show(o->name, o->json); };
 }

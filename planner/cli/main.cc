@@ -1,8 +1,12 @@
 // somaplan: plan robotic assemblies of polycube puzzles. See README.md.
+//
+// The command line is parsed here, once, by CLI11: each subcommand declares its options
+// (commands.h) and is run after parsing. Exit 2 for bad usage (CLI11's message) or bad input
+// (InputError), 3 for an internal error.
 #include <cstdio>
-#include <cstring>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "somaplan/core/errors.h"
@@ -12,7 +16,7 @@ namespace {
 
 struct Command {
   const char* name;
-  int (*run)(const somaplan::cli::Args&);
+  somaplan::cli::Run (*declare)(CLI::App&);
   const char* summary;
 };
 
@@ -26,44 +30,37 @@ constexpr Command kCommands[] = {
     {"advise", somaplan::cli::advise_command, "a layout of the parts that makes a figure buildable"},
 };
 
-void usage(std::FILE* out) {
-  std::fprintf(out, "usage: somaplan COMMAND [options]\n\ncommands:\n");
-  for (const Command& c : kCommands) std::fprintf(out, "  %-8s %s\n", c.name, c.summary);
-  std::fprintf(out,
-               "\n'somaplan COMMAND --help' describes a command's options;"
-               " 'somaplan --version' the version.\n");
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    usage(stderr);
-    return 2;
-  }
-  const std::string name = argv[1];
-  if (name == "--help" || name == "-h" || name == "help") {
-    usage(stdout);
-    return 0;
-  }
-  if (name == "--version") {
-    std::printf("somaplan %s\n", somaplan::kVersionLine);
-    return 0;
-  }
+  CLI::App app("Plans robotic assemblies of polycube puzzles (README.md).", "somaplan");
+  app.set_version_flag("--version", std::string("somaplan ") + somaplan::kVersionLine);
+  app.require_subcommand(1);
+  app.footer("'somaplan COMMAND --help' describes a command's options.");
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("somaplan: ") + e.what() + "\n(somaplan --help, somaplan COMMAND --help)\n";
+  });
+  std::vector<std::pair<CLI::App*, somaplan::cli::Run>> commands;
   for (const Command& c : kCommands) {
-    if (name != c.name) continue;
-    somaplan::cli::Args args(argv + 2, argv + argc);
+    CLI::App* sub = app.add_subcommand(c.name, c.summary);
+    commands.emplace_back(sub, c.declare(*sub));
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help and --version are "errors" that exit 0
+  }
+  for (const auto& [sub, run] : commands) {
+    if (!sub->parsed()) continue;
     try {
-      return c.run(args);
+      return run();
     } catch (const somaplan::InputError& e) {
-      std::fprintf(stderr, "somaplan %s: %s\n", c.name, e.what());
+      std::fprintf(stderr, "somaplan %s: %s\n", sub->get_name().c_str(), e.what());
       return 2;
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "somaplan %s: internal error: %s\n", c.name, e.what());
+      std::fprintf(stderr, "somaplan %s: internal error: %s\n", sub->get_name().c_str(), e.what());
       return 3;
     }
   }
-  std::fprintf(stderr, "somaplan: unknown command '%s'\n", name.c_str());
-  usage(stderr);
-  return 2;
+  return 2;  // require_subcommand(1) makes this unreachable
 }

@@ -1,5 +1,6 @@
 // somaplan plan: the best assembly plan for a shape, checked by check_plan before it is shown.
 #include <cstdio>
+#include <memory>
 #include <iostream>
 #include <string>
 
@@ -7,7 +8,6 @@
 #include "commands.h"
 #include "somaplan/assemble/assembly.h"
 #include "somaplan/check/check.h"
-#include "somaplan/core/options.h"
 #include "somaplan/plan/plan_json.h"
 #include "somaplan/val2/val2.h"
 
@@ -15,16 +15,12 @@ namespace somaplan::cli {
 
 namespace {
 
-const char* kPlanUsage =
-    "usage: somaplan plan --shape NAME|--shape-file F [--parts NAME|--parts-file F]\n"
-    "                     [--layout F] [--robot F] [--best K] [--first] [--no-boredom] [--json]\n"
-    "                     [--val2 F [--text]]\n"
-    "  --best K      the K best plans (default 1)\n"
-    "  --first       stop at the first plan found instead of the best\n"
-    "  --no-boredom  complete search: no per-solution budget, no job deadline\n"
-    "  --json        the plan JSON (docs/plan-format.md); with --best K > 1, an array\n"
-    "  --val2 F      also write the best plan's VAL II module (docs/val2.md) to F\n"
-    "  --text        with --val2: plain text instead of the .V2 module form\n";
+struct PlanCommandOptions {
+  AssemblyOptions problem;
+  PlanOptions plan;
+  bool json = false, val2_text = false;
+  std::string val2_path;
+};
 
 std::string cells_text(const Cells& cells) {
   std::string s;
@@ -61,42 +57,10 @@ void print_plan(const Plan& plan, int rank) {
   }
 }
 
-}  // namespace
-
-int plan_command(const Args& args) {
-  for (const std::string& a : args) {
-    if (a == "--help" || a == "-h") {
-      std::fputs(kPlanUsage, stdout);
-      return 0;
-    }
-  }
-  AssemblyProblem problem;
-  std::vector<std::string> rest = parse_assembly_problem(args, &problem);
-  PlanOptions options;
-  bool json = false, val2_text = false;
-  std::string val2_path;
-  for (size_t i = 0; i < rest.size(); ++i) {
-    const std::string& a = rest[i];
-    if (a == "--json")
-      json = true;
-    else if (a == "--no-boredom")
-      options.boredom = false;
-    else if (a == "--first")
-      options.first_found = true;
-    else if (a == "--text")
-      val2_text = true;
-    else if (a == "--val2") {
-      if (i + 1 >= rest.size()) throw InputError("usage", "--val2", "--val2 needs a file name");
-      val2_path = rest[++i];
-    } else if (a == "--best") {
-      if (i + 1 >= rest.size()) throw InputError("usage", "--best", "--best needs a number");
-      const int k = static_cast<int>(parse_integer_option(a, rest[++i], 1, 1000));
-      options.best_k = k;
-    } else {
-      std::fputs(kPlanUsage, stderr);
-      throw InputError("usage", a, "unknown option '" + a + "'");
-    }
-  }
+int run_plan(const PlanCommandOptions& o) {
+  const AssemblyProblem problem = load_assembly_problem(o.problem);
+  const PlanOptions& options = o.plan;
+  const bool json = o.json;
   PlanResult r =
       plan_assembly(problem.target, problem.parts, problem.layout, problem.robot, options, nullptr);
   if (r.plans_rejected)
@@ -117,8 +81,8 @@ int plan_command(const Args& args) {
       return 3;
     }
   }
-  if (!val2_path.empty()) {
-    write_val2_file(r.plans[0], r.plans[0].robot, val2_path, /*module=*/!val2_text);
+  if (!o.val2_path.empty()) {
+    write_val2_file(r.plans[0], r.plans[0].robot, o.val2_path, /*module=*/!o.val2_text);
   }
   if (json) {
     if (r.plans.size() == 1 && options.best_k == 1) {
@@ -134,6 +98,26 @@ int plan_command(const Args& args) {
   std::printf("examined %llu solutions in %.3f s (checked by check_plan)\n",
               static_cast<unsigned long long>(r.solutions_examined), r.seconds);
   return 0;
+}
+
+}  // namespace
+
+Run plan_command(CLI::App& cmd) {
+  auto o = std::make_shared<PlanCommandOptions>();
+  add_assembly_options(cmd, o->problem);
+  cmd.add_option("--best", o->plan.best_k, "the K best plans")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  cmd.add_flag("--first", o->plan.first_found, "stop at the first plan found instead of the best");
+  cmd.add_flag("--no-boredom{false}", o->plan.boredom,
+               "complete search: no per-solution budget, no job deadline");
+  cmd.add_flag("--json", o->json,
+               "the plan JSON (docs/plan-format.md); with --best K > 1, an array");
+  CLI::Option* val2 = cmd.add_option(
+      "--val2", o->val2_path, "also write the best plan's VAL II module (docs/val2.md) to F");
+  cmd.add_flag("--text", o->val2_text, "with --val2: plain text instead of the .V2 module form")
+      ->needs(val2);
+  return [o] { return run_plan(*o); };
 }
 
 }  // namespace somaplan::cli

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "somaplan/core/errors.h"
@@ -12,66 +13,68 @@
 namespace somaplan::cli {
 
 std::string read_text_file(const std::string& path, const std::string& option) {
+  std::ostringstream s;
+  if (path == "-") {
+    s << std::cin.rdbuf();
+    return s.str();
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot_read", option, "cannot read file '" + path + "'");
-  std::ostringstream s;
   s << in.rdbuf();
   return s.str();
 }
 
-std::vector<std::string> parse_problem(const Args& args, Problem* out) {
-  std::vector<std::string> rest;
-  std::string shape, shape_file, parts, parts_file;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    std::string* slot = a == "--shape"        ? &shape
-                        : a == "--shape-file" ? &shape_file
-                        : a == "--parts"      ? &parts
-                        : a == "--parts-file" ? &parts_file
-                                              : nullptr;
-    if (!slot) {
-      rest.push_back(a);
-      continue;
-    }
-    if (i + 1 >= args.size()) throw InputError("usage", a, "option " + a + " needs a value");
-    *slot = args[++i];
-  }
-  if (shape.empty() == shape_file.empty()) {
+void add_problem_options(CLI::App& cmd, ProblemOptions& o) {
+  CLI::Option* shape =
+      cmd.add_option("--shape", o.shape, "a shipped figure (somaplan figures lists them)");
+  CLI::Option* shape_file = cmd.add_option(
+      "--shape-file", o.shape_file, "the target: JSON or layered text (docs/input-formats.md)");
+  shape->excludes(shape_file);
+  CLI::Option* parts =
+      cmd.add_option("--parts", o.parts, "a shipped puzzle (default: the figure's own, or soma)");
+  CLI::Option* parts_file =
+      cmd.add_option("--parts-file", o.parts_file, "the part set: JSON or lettered text");
+  parts->excludes(parts_file);
+}
+
+Problem load_problem(const ProblemOptions& o) {
+  if (o.shape.empty() == o.shape_file.empty()) {
     throw InputError("usage", "", "give exactly one of --shape NAME or --shape-file F");
   }
-  if (!parts.empty() && !parts_file.empty()) {
-    throw InputError("usage", "", "give at most one of --parts NAME or --parts-file F");
+  if (o.shape_file == "-" && o.parts_file == "-") {
+    throw InputError("usage", "--parts-file", "only one file can be standard input ('-')");
   }
+  Problem out;
   std::string puzzle = "soma";
-  if (!shape.empty()) {
-    const Figure* f = find_figure(shape);
+  if (!o.shape.empty()) {
+    const Figure* f = find_figure(o.shape);
     if (!f) {
       throw InputError("unknown_figure", "--shape",
-                       "no figure named '" + shape + "' (somaplan figures lists them)");
+                       "no figure named '" + o.shape + "' (somaplan figures lists them)");
     }
-    out->target = f->shape;
+    out.target = f->shape;
     puzzle = f->puzzle;
   } else {
-    out->target = parse_shape(read_text_file(shape_file, "--shape-file"), shape_file);
+    out.target = parse_shape(read_text_file(o.shape_file, "--shape-file"), o.shape_file);
   }
-  if (!parts_file.empty()) {
-    const std::string text = read_text_file(parts_file, "--parts-file");
+  if (!o.parts_file.empty()) {
+    const std::string text = read_text_file(o.parts_file, "--parts-file");
     const size_t first = text.find_first_not_of(" \t\r\n");
     // JSON in any part-set form of docs/input-formats.md, a quoted puzzle name included.
     const bool json = first != std::string::npos &&
                       (text[first] == '{' || text[first] == '[' || text[first] == '"');
-    out->parts = json ? parse_parts_json(text) : parse_parts_text(text);
+    out.parts = json ? parse_parts_json(text) : parse_parts_text(text);
   } else {
-    const std::string name = parts.empty() ? puzzle : parts;
+    const std::string name = o.parts.empty() ? puzzle : o.parts;
     const Puzzle* p = find_puzzle(name);
     if (!p) {
       throw InputError("unknown_puzzle", "--parts",
                        "no puzzle named '" + name + "' (somaplan figures lists them)");
     }
-    out->parts = p->parts;
+    out.parts = p->parts;
   }
-  validate(out->target, out->parts, kDefaultMaxCells);
-  return rest;
+  validate(out.target, out.parts, kDefaultMaxCells);
+  return out;
 }
 
 std::vector<char> part_letters(const PartSet& parts) {

@@ -11,13 +11,13 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <mutex>
 
 #include "commands.h"
 #include "problem_args.h"
 #include "progress.h"
 #include "somaplan/core/errors.h"
-#include "somaplan/core/options.h"
 #include "somaplan/input/io.h"
 #include "somaplan/solve/solver.h"
 
@@ -25,17 +25,12 @@ namespace somaplan::cli {
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: somaplan solve (--shape NAME | --shape-file F) [--parts NAME | --parts-file F]\n"
-    "                      [--first | --all | --count | --distinct] [--json] [--threads N]\n"
-    "                      [--stats] [--source-search]\n"
-    "  --first     print the first solution found (default)\n"
-    "  --all       print every fixed-position solution\n"
-    "  --count     print the number of solutions alone (with --distinct: of classes)\n"
-    "  --distinct  one solution per class under the shape's symmetries (mirror parts swap)\n"
-    "  --json      JSON instead of lettered layered text\n"
-    "  --stats     the finder's own counters on stderr\n"
-    "  --source-search  the source's search (the solver before issue 13), for comparison\n";
+struct SolveOptions {
+  ProblemOptions problem;
+  bool first = false, all = false, count = false, distinct = false;
+  bool json = false, stats = false, source_search = false;
+  int threads = SolverOptions{}.threads;
+};
 
 nlohmann::json solution_json(const Solution& s, const PartSet& parts) {
   nlohmann::json placed = nlohmann::json::array();
@@ -75,49 +70,15 @@ nlohmann::json stats_json(const SolveStats& st) {
           {"seconds", st.seconds}};
 }
 
-}  // namespace
-
-int solve_command(const Args& args) {
-  for (const std::string& a : args) {
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-  }
-  Problem problem;
-  const std::vector<std::string> rest = parse_problem(args, &problem);
-  bool all = false, count = false, distinct = false, json = false, stats = false;
-  bool source_search = false;
-  int threads = SolverOptions{}.threads;
-  for (size_t i = 0; i < rest.size(); ++i) {
-    const std::string& a = rest[i];
-    if (a == "--first") {
-      all = false;
-    } else if (a == "--all") {
-      all = true;
-    } else if (a == "--count") {
-      count = true;
-    } else if (a == "--distinct") {
-      distinct = true;
-    } else if (a == "--json") {
-      json = true;
-    } else if (a == "--stats") {
-      stats = true;
-    } else if (a == "--source-search") {
-      source_search = true;
-    } else if (a == "--threads" && i + 1 < rest.size()) {
-      threads = static_cast<int>(parse_integer_option(a, rest[++i], 1, 256));
-    } else {
-      std::fputs(kUsage, stderr);
-      throw InputError("usage", a, "unknown option for solve");
-    }
-  }
+int run_solve(const SolveOptions& o) {
+  const Problem problem = load_problem(o.problem);
+  const bool all = o.all, count = o.count, distinct = o.distinct, json = o.json;
   const SolveMode mode = count      ? (distinct ? SolveMode::distinct : SolveMode::count)
                          : distinct ? SolveMode::distinct
                          : all      ? SolveMode::all
                                     : SolveMode::first;
-  SolverOptions options = source_search ? source_search_options() : SolverOptions{};
-  options.threads = threads;
+  SolverOptions options = o.source_search ? source_search_options() : SolverOptions{};
+  options.threads = o.threads;
   const std::vector<char> letters = part_letters(problem.parts);
   nlohmann::json found = nlohmann::json::array();
   std::mutex out_mutex;  // the sink runs on the solver's threads
@@ -165,12 +126,34 @@ int solve_command(const Args& args) {
                      .dump()
               << "\n";
   }
-  if (stats) std::cerr << stats_json(st).dump(2) << "\n";
+  if (o.stats) std::cerr << stats_json(st).dump(2) << "\n";
   if (!count && st.solutions == 0) {
     std::cerr << "somaplan solve: no solution\n";
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+Run solve_command(CLI::App& cmd) {
+  auto o = std::make_shared<SolveOptions>();
+  add_problem_options(cmd, o->problem);
+  CLI::Option* first = cmd.add_flag("--first", o->first, "print the first solution found (default)");
+  CLI::Option* all = cmd.add_flag("--all", o->all, "print every fixed-position solution");
+  first->excludes(all);
+  cmd.add_flag("--count", o->count,
+               "print the number of solutions alone (with --distinct: of classes)");
+  cmd.add_flag("--distinct", o->distinct,
+               "one solution per class under the shape's symmetries (mirror parts swap)");
+  cmd.add_flag("--json", o->json, "JSON instead of lettered layered text");
+  cmd.add_option("--threads", o->threads, "search threads")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  cmd.add_flag("--stats", o->stats, "the finder's own counters on stderr");
+  cmd.add_flag("--source-search", o->source_search,
+               "the source's search (the solver before issue 13), for comparison");
+  return [o] { return run_solve(*o); };
 }
 
 }  // namespace somaplan::cli

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -19,17 +20,14 @@
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: somaplan val2 PLAN.json [-o OUT.v2] [--text] [--name NAME] [--index I]\n"
-    "\n"
-    "Translates a checked plan (docs/plan-format.md) into a VAL II module: the plan program,\n"
-    "sinit with the plan's robot settings, and the behaviour library (docs/val2.md).\n"
-    "PLAN.json may be '-' for standard input. Without -o the program goes to standard output.\n"
-    "  -o OUT.v2    write the file (binary, exactly the bytes)\n"
-    "  --text       plain text: no form feeds after programs, no closing SUB (0x1a)\n"
-    "  --name NAME  the plan program's name (default plan)\n"
-    "  --index I    for a file holding an array of plans (plan --best K --json), plan I\n"
-    "               (default 0)\n";
+using namespace somaplan;
+
+struct Val2CommandOptions {
+  std::string path, out_path;
+  bool text = false;
+  Val2Options val2;
+  long index = 0;
+};
 
 std::string read_text(const std::string& path) {
   std::ostringstream s;
@@ -50,41 +48,10 @@ bool valid_name(const std::string& n) {
   return true;
 }
 
-}  // namespace
-
-int somaplan::cli::val2_command(const Args& args) {
-  std::string path, out_path;
-  bool module = true;
-  Val2Options options;
-  std::string index_text = "0";
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (a == "--text") {
-      module = false;
-    } else if (a == "-o" || a == "--name" || a == "--index") {
-      if (i + 1 >= args.size()) {
-        std::fprintf(stderr, "somaplan val2: %s needs a value\n%s", a.c_str(), kUsage);
-        return 2;
-      }
-      (a == "-o" ? out_path : a == "--name" ? options.program : index_text) = args[++i];
-    } else if (a.size() > 1 && a[0] == '-') {
-      std::fprintf(stderr, "somaplan val2: unknown option '%s'\n%s", a.c_str(), kUsage);
-      return 2;
-    } else if (path.empty()) {
-      path = a;
-    } else {
-      std::fprintf(stderr, "somaplan val2: more than one plan file given\n%s", kUsage);
-      return 2;
-    }
-  }
-  if (path.empty()) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+int run_val2(const Val2CommandOptions& o) {
+  const std::string& path = o.path;
+  const Val2Options& options = o.val2;
+  const bool module = !o.text;
   if (!valid_name(options.program))
     throw InputError("usage", "--name",
                      "a VAL II program name is a letter then letters, digits, '.' or '_' "
@@ -98,20 +65,13 @@ int somaplan::cli::val2_command(const Args& args) {
     throw InputError("bad_json", path, e.what());
   }
   if (j.is_array()) {
-    size_t used = 0;
-    long index = -1;
-    try {
-      index = std::stol(index_text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
     if (j.empty()) throw InputError("empty", path, "the file holds an empty array of plans");
-    if (used != index_text.size() || index < 0 || static_cast<size_t>(index) >= j.size())
+    if (static_cast<size_t>(o.index) >= j.size())
       throw InputError("usage", "--index",
                        "the file holds " + std::to_string(j.size()) +
                            " plans; --index must be from 0 to " + std::to_string(j.size() - 1) +
-                           ", got '" + index_text + "'");
-    j = nlohmann::json(j[index]);
+                           ", got " + std::to_string(o.index));
+    j = nlohmann::json(j[o.index]);
   }
   const Plan plan = plan_from_json(j);
   if (auto v = check_plan(plan)) {
@@ -119,11 +79,31 @@ int somaplan::cli::val2_command(const Args& args) {
                  to_string(*v).c_str());
     return 1;
   }
-  if (out_path.empty()) {
+  if (o.out_path.empty()) {
     const std::string program = val2_for_plan(plan, plan.robot, module, options);
     std::fwrite(program.data(), 1, program.size(), stdout);
   } else {
-    write_val2_file(plan, plan.robot, out_path, module, options);
+    write_val2_file(plan, plan.robot, o.out_path, module, options);
   }
   return 0;
+}
+
+}  // namespace
+
+somaplan::cli::Run somaplan::cli::val2_command(CLI::App& cmd) {
+  auto o = std::make_shared<Val2CommandOptions>();
+  cmd.footer(
+      "Translates a checked plan (docs/plan-format.md) into a VAL II module: the plan program,\n"
+      "sinit with the plan's robot settings, and the behaviour library (docs/val2.md).\n"
+      "Without -o the program goes to standard output.");
+  cmd.add_option("PLAN.json", o->path, "the plan, or - for standard input")->required();
+  cmd.add_option("-o", o->out_path, "write the file OUT.v2 (binary, exactly the bytes)");
+  cmd.add_flag("--text", o->text,
+               "plain text: no form feeds after programs, no closing SUB (0x1a)");
+  cmd.add_option("--name", o->val2.program, "the plan program's name")->capture_default_str();
+  cmd.add_option("--index", o->index,
+                 "for a file holding an array of plans (plan --best K --json), plan I")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  return [o] { return run_val2(*o); };
 }
