@@ -6,7 +6,9 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <memory>
 
+#include <CLI/CLI.hpp>
 #include <boost/asio/ip/address.hpp>
 #include <nlohmann/json.hpp>
 
@@ -160,12 +162,6 @@ const std::vector<Setting>& settings() {
   return kSettings;
 }
 
-const Setting* find_setting(const std::string& name) {
-  for (const Setting& s : settings())
-    if (name == s.name) return &s;
-  return nullptr;
-}
-
 void apply(DaemonConfig& c, const Setting& s, const std::string& value, const std::string& source) {
   try {
     s.apply(c, value);
@@ -207,26 +203,45 @@ void apply_file(DaemonConfig& c, const std::string& path) {
   }
 }
 
+// The command line, parsed by CLI11 into (name, text) pairs: the values are applied after the
+// file and the environment, by the same Setting::apply, so all three sources read a value the
+// same way. A switch given alone means true; `--insecure false` and `--insecure=false` also work.
+struct CommandLine {
+  std::unique_ptr<CLI::App> app;
+  std::string config_file;
+  bool integrity_check = false;
+  std::vector<std::pair<const Setting*, CLI::Option*>> options;
+};
+
+// Fills cl in place: the options write into its members.
+void declare(CommandLine& cl) {
+  cl.app = std::make_unique<CLI::App>(
+      "The somaplan planning service (docs/api.md, docs/install.md). Every setting is also\n"
+      "read from the environment as SOMAPLAN_<NAME> and from a JSON config file (--config FILE)\n"
+      "as \"name_with_underscores\"; flags win over the environment, which wins over the file.",
+      "somaplan-daemon");
+  CLI::App& app = *cl.app;
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.get_formatter()->column_width(26);
+  app.add_option("--config", cl.config_file, "JSON config file (default $SOMAPLAN_CONFIG)");
+  app.add_flag("--integrity-check", cl.integrity_check,
+               "check the whole database (PRAGMA integrity_check), print the result and exit "
+               "(0 sound, 5 damaged); safe while a daemon runs");
+  app.add_flag("--version", "print the version and exit");  // answered by main.cc
+  for (const Setting& s : settings()) {
+    CLI::Option* o = app.add_option(std::string("--") + s.name, s.help);
+    if (s.is_switch) o->expected(0, 1);
+    cl.options.emplace_back(&s, o);
+  }
+  app.footer(exit_codes_usage());
+}
+
 }  // namespace
 
 std::string config_usage() {
-  std::string out =
-      "usage: somaplan-daemon [--name value ...]\n\nEvery setting is also read from the "
-      "environment as SOMAPLAN_<NAME> and from a JSON\nconfig file (--config FILE) as "
-      "\"name_with_underscores\"; flags win over the environment,\nwhich wins over the file.\n\n";
-  out += "  --config FILE          JSON config file\n";
-  out +=
-      "  --integrity-check      check the whole database (PRAGMA integrity_check), print the\n"
-      "                         result and exit (0 sound, 5 damaged); safe while a daemon runs\n";
-  out += "  --version              print the version and exit\n";
-  for (const Setting& s : settings()) {
-    std::string flag = std::string("--") + s.name + (s.is_switch ? "" : " V");
-    flag.resize(std::max<size_t>(flag.size(), 22), ' ');
-    out += "  " + flag + " " + s.help + "\n";
-  }
-  out += "\n";
-  out += exit_codes_usage();
-  return out;
+  CommandLine cl;
+  declare(cl);
+  return cl.app->help();
 }
 
 DaemonConfig load_config(int argc, const char* const* argv, const std::vector<std::string>& env) {
@@ -249,49 +264,32 @@ DaemonConfig load_config(int argc, const char* const* argv, const std::vector<st
     const size_t eq = kv.find('=');
     if (eq != std::string::npos) environment[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
-  // Flags as (name, value) pairs, parsed first so --config is known before anything applies.
-  std::vector<std::pair<std::string, std::string>> flags;
-  std::string config_file =
-      environment.count("SOMAPLAN_CONFIG") ? environment["SOMAPLAN_CONFIG"] : "";
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") {
-      c.help = true;
-      return c;
-    }
-    if (arg == "--integrity-check") {
-      c.integrity_check = true;
-      continue;
-    }
-    if (arg.rfind("--", 0) != 0) throw ConfigError("unexpected argument \"" + arg + "\"");
-    arg = arg.substr(2);
-    std::string value;
-    bool has_value = false;
-    if (const size_t eq = arg.find('='); eq != std::string::npos) {
-      value = arg.substr(eq + 1);
-      arg = arg.substr(0, eq);
-      has_value = true;
-    }
-    const Setting* s = find_setting(arg);
-    if (arg != "config" && !s) throw ConfigError("unknown flag --" + arg + " (see --help)");
-    if (!has_value) {
-      if (s && s->is_switch && (i + 1 >= argc || std::string(argv[i + 1]).rfind("--", 0) == 0)) {
-        value = "true";
-      } else {
-        if (i + 1 >= argc) throw ConfigError("flag --" + arg + " needs a value");
-        value = argv[++i];
-      }
-    }
-    if (arg == "config")
-      config_file = value;
-    else
-      flags.emplace_back(arg, value);
+  // Flags parsed first so --config is known before anything applies.
+  CommandLine cl;
+  declare(cl);
+  try {
+    cl.app->parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    c.help = true;
+    return c;
+  } catch (const CLI::ParseError& e) {
+    throw ConfigError(std::string(e.what()) + " (see --help)");
   }
+  c.integrity_check = cl.integrity_check;
+  std::string config_file = !cl.config_file.empty()            ? cl.config_file
+                            : environment.count("SOMAPLAN_CONFIG") ? environment["SOMAPLAN_CONFIG"]
+                                                                   : "";
   if (!config_file.empty()) apply_file(c, config_file);
   for (const Setting& s : settings())
     if (auto it = environment.find(env_name(s.name)); it != environment.end())
       apply(c, s, it->second, "environment " + it->first);
-  for (const auto& [name, value] : flags) apply(c, *find_setting(name), value, "flag --" + name);
+  for (const auto& [setting, option] : cl.options) {
+    if (option->count() == 0) continue;
+    // Only a switch (expected(0, 1)) can be given without a value.
+    const std::vector<std::string>& given = option->results();
+    const std::string value = given.empty() || given.back().empty() ? "true" : given.back();
+    apply(c, *setting, value, std::string("flag --") + setting->name);
+  }
   if (c.db.empty()) c.db = (std::filesystem::path(c.data_dir) / "somaplan.db").string();
   // Anyone who can reach a non-loopback address could submit and cancel jobs: not without a
   // token unless the operator says so.
