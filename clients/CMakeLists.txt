@@ -17,7 +17,7 @@ target_link_libraries(somaplan_fetch PUBLIC somaplan_planner somaplan_sha256 Boo
                                              Threads::Threads)
 
 add_executable(somaplan-client client/main.cc)
-target_link_libraries(somaplan-client PRIVATE somaplan_link somaplan_fetch)
+target_link_libraries(somaplan-client PRIVATE somaplan_link somaplan_fetch CLI11::CLI11)
 
 # The simulated work cell: the VAL II interpreter (val2/) and the world it drives (world/):
 # Eigen rigid transforms for locations, FCL for the swept collision checks.
@@ -37,10 +37,10 @@ add_library(somaplan_adept_sim STATIC
   adept_sim/execute.cc adept_sim/run_command.cc)
 target_include_directories(somaplan_adept_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(somaplan_adept_sim PUBLIC somaplan_sim somaplan_link somaplan_planner
-                                                Threads::Threads)
+                                                Threads::Threads PRIVATE CLI11::CLI11)
 
 add_executable(adept-sim adept_sim/main.cc)
-target_link_libraries(adept-sim PRIVATE somaplan_adept_sim)
+target_link_libraries(adept-sim PRIVATE somaplan_adept_sim CLI11::CLI11)
 
 # ---- dashboard (owned by the dashboard colleague: clients/dashboard/) ----
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/CMakeLists.txt)

@@ -8,10 +8,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "adept_sim/endpoints.h"
 #include "adept_sim/execute.h"
@@ -23,7 +26,6 @@
 #include "somaplan/core/errors.h"
 #include "somaplan/input/io.h"
 #include "somaplan/input/library.h"
-#include "somaplan/core/options.h"
 #include "somaplan/plan/plan_json.h"
 #include "somaplan/geometry/robot.h"
 #include "somaplan/version.h"
@@ -31,38 +33,6 @@
 namespace {
 
 namespace sim = somaplan::adept_sim;
-
-constexpr const char* kUsage =
-    R"(usage: adept-sim [--pty] [--pty-link PATH] [--tcp-port N] [options]
-       adept-sim run MODULE.v2 [...]   execute a module offline (adept-sim run --help)
-
-A simulated Adept VAL II controller terminal: monitor prompt ". ", EDIT (editor prompt "  1? ",
-E to leave), LISTP, DIRECTORY, DELETE, RENAME new = old, EXECUTE.
-
-endpoints (at least one):
-  --pty                 open a pseudo-terminal; prints "pty: /dev/pts/N" on stdout
-  --pty-link PATH       also keep a symlink PATH to the current pty slave (implies --pty)
-  --tcp-port N          listen on TCP port N (0: ephemeral); prints "tcp-port: N" on stdout
-  --bind ADDR           address for --tcp-port (default 127.0.0.1)
-programs and the work cell EXECUTE replays them in:
-  --load FILE           load the programs of a .V2 module before serving
-  --puzzle NAME         the parts on the bench (a shipped puzzle; default soma)
-  --layout FILE         their presentations, JSON (default: RULES.md's default layout)
-  --robot FILE          robot settings, JSON (default: RULES.md's defaults)
-  --locations FILE      taught locations and tables (docs/val2.md, "The work cell")
-faults (repeatable runs: --seed):
-  --drop-rate R         probability that a typed character is lost (0..1)
-  --corrupt-rate R      probability that a typed character arrives wrong (0..1)
-  --seed N              seed of the fault generator (default 1)
-  --delay-ms N          answer every line N ms late
-  --disconnect-after-lines N   drop the link after answering N lines (a pty is then replaced)
-  --refuse COMMAND      answer COMMAND (EDIT, LISTP, ...) with *Illegal monitor command*
-  --lose-line N         the editor silently drops the N-th line of every edit (only LISTP
-                        shows it)
-  --faults-on WHERE     pty, tcp or both (default): the other endpoint stays clean, e.g. for
-                        inspecting the program memory while the other one misbehaves
---help this text; --version the version.
-)";
 
 struct Options {
   bool pty = false;
@@ -78,7 +48,13 @@ struct Options {
   std::string layout_file, robot_file, locations_file;
 };
 
+// The whole file, or standard input for "-".
 std::string read_text(const std::string& path) {
+  if (path == "-") {
+    std::stringstream ss;
+    ss << std::cin.rdbuf();
+    return ss.str();
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw somaplan::InputError("unreadable", path, "cannot read the file");
   std::stringstream ss;
@@ -86,76 +62,76 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
-double parse_rate(const std::string& option, const std::string& v) {
-  char* end = nullptr;
-  double r = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end || !(r >= 0 && r <= 1))
-    throw somaplan::InputError("bad_option", option, "'" + v + "' is not a probability in 0..1");
-  return r;
-}
-
-Options parse_options(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw somaplan::InputError("missing_value", a, "needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      std::exit(0);
-    } else if (a == "--version") {
-      std::printf("%s %s\n", "adept-sim", somaplan::kVersionLine);
-      std::exit(0);
-    } else if (a == "--pty")
-      o.pty = true;
-    else if (a == "--pty-link") {
-      o.pty_link = value();
-      o.pty = true;
-    } else if (a == "--tcp-port")
-      o.tcp_port = static_cast<int>(somaplan::parse_integer_option(a, value(), 0, 65535));
-    else if (a == "--bind")
-      o.bind = value();
-    else if (a == "--load")
-      o.load.push_back(value());
-    else if (a == "--puzzle")
-      o.puzzle = value();
-    else if (a == "--layout")
-      o.layout_file = value();
-    else if (a == "--robot")
-      o.robot_file = value();
-    else if (a == "--locations")
-      o.locations_file = value();
-    else if (a == "--lose-line")
-      o.lose_line = static_cast<int>(somaplan::parse_integer_option(a, value(), 1, 1 << 30));
-    else if (a == "--faults-on") {
-      o.faults_on = value();
-      if (o.faults_on != "pty" && o.faults_on != "tcp" && o.faults_on != "both")
-        throw somaplan::InputError("bad_option", a,
-                                   "'" + o.faults_on + "' is not pty, tcp or both");
-    } else if (a == "--drop-rate")
-      o.faults.drop_rate = parse_rate(a, value());
-    else if (a == "--corrupt-rate")
-      o.faults.corrupt_rate = parse_rate(a, value());
-    else if (a == "--seed")
-      o.faults.seed =
-          static_cast<uint64_t>(somaplan::parse_integer_option(a, value(), 0, 1L << 40));
-    else if (a == "--delay-ms")
-      o.faults.delay_ms = static_cast<int>(somaplan::parse_integer_option(a, value(), 0, 600000));
-    else if (a == "--disconnect-after-lines")
-      o.faults.disconnect_after_lines =
-          static_cast<int>(somaplan::parse_integer_option(a, value(), 1, 1 << 30));
-    else if (a == "--refuse") {
-      std::string c = value();
-      for (char& ch : c) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-      o.refuse.insert(c);
-    } else
-      throw somaplan::InputError("bad_option", a, "unknown option (see --help)");
-  }
-  if (!o.pty && o.tcp_port < 0)
-    throw somaplan::InputError("missing_endpoint", "", "give --pty, --pty-link or --tcp-port");
-  return o;
+// Every option, declared once: CLI11 parses "--opt value" and "--opt=value" and writes the help.
+void declare_options(CLI::App& app, Options& o) {
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  const char* endpoints = "Endpoints (at least one)";
+  app.add_flag("--pty", o.pty, "open a pseudo-terminal; prints \"pty: /dev/pts/N\" on stdout")
+      ->group(endpoints);
+  app.add_option("--pty-link", o.pty_link,
+                 "also keep a symlink PATH to the current pty slave (implies --pty)")
+      ->group(endpoints);
+  app.add_option("--tcp-port", o.tcp_port,
+                 "listen on TCP port N (0: ephemeral); prints \"tcp-port: N\" on stdout")
+      ->check(CLI::Range(0, 65535))
+      ->group(endpoints);
+  app.add_option("--bind", o.bind, "address for --tcp-port")->capture_default_str()->group(endpoints);
+  const char* cell = "Programs and the work cell EXECUTE replays them in";
+  app.add_option("--load", o.load, "load the programs of a .V2 module before serving (repeatable)")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->group(cell);
+  app.add_option("--puzzle", o.puzzle, "the parts on the bench (a shipped puzzle)")
+      ->capture_default_str()
+      ->group(cell);
+  app.add_option("--layout", o.layout_file,
+                 "their presentations, JSON (default: RULES.md's default layout)")
+      ->group(cell);
+  app.add_option("--robot", o.robot_file, "robot settings, JSON (default: RULES.md's defaults)")
+      ->group(cell);
+  app.add_option("--locations", o.locations_file,
+                 "taught locations and tables (docs/val2.md, \"The work cell\")")
+      ->group(cell);
+  const char* faults = "Faults (repeatable runs: --seed)";
+  app.add_option("--drop-rate", o.faults.drop_rate,
+                 "probability that a typed character is lost")
+      ->check(CLI::Range(0.0, 1.0))
+      ->group(faults);
+  app.add_option("--corrupt-rate", o.faults.corrupt_rate,
+                 "probability that a typed character arrives wrong")
+      ->check(CLI::Range(0.0, 1.0))
+      ->group(faults);
+  app.add_option("--seed", o.faults.seed, "seed of the fault generator")
+      ->capture_default_str()
+      ->check(CLI::Range(uint64_t{0}, uint64_t{1} << 40))
+      ->group(faults);
+  app.add_option("--delay-ms", o.faults.delay_ms, "answer every line N ms late")
+      ->check(CLI::Range(0, 600000))
+      ->group(faults);
+  app.add_option("--disconnect-after-lines", o.faults.disconnect_after_lines,
+                 "drop the link after answering N lines (a pty is then replaced)")
+      ->check(CLI::Range(1, 1 << 30))
+      ->group(faults);
+  app.add_option_function<std::vector<std::string>>(
+         "--refuse",
+         [&o](const std::vector<std::string>& commands) {
+           for (std::string c : commands) {
+             for (char& ch : c) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+             o.refuse.insert(c);
+           }
+         },
+         "answer COMMAND (EDIT, LISTP, ...) with *Illegal monitor command* (repeatable)")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->group(faults);
+  app.add_option("--lose-line", o.lose_line,
+                 "the editor silently drops the N-th line of every edit (only LISTP shows it)")
+      ->check(CLI::Range(1, 1 << 30))
+      ->group(faults);
+  app.add_option("--faults-on", o.faults_on,
+                 "pty, tcp or both: the other endpoint stays clean, e.g. for inspecting the "
+                 "program memory while the other one misbehaves")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"pty", "tcp", "both"}))
+      ->group(faults);
 }
 
 void say(const std::string& line) {
@@ -167,24 +143,28 @@ void say(const std::string& line) {
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "run") return sim::run_command(argc - 1, argv + 1);
+  CLI::App app(
+      "A simulated Adept VAL II controller terminal: monitor prompt \". \", EDIT (editor prompt\n"
+      "\"  1? \", E to leave), LISTP, DIRECTORY, DELETE, RENAME new = old, EXECUTE.\n"
+      "  adept-sim run MODULE.v2 [...]   executes a module offline (adept-sim run --help)",
+      "adept-sim");
+  app.set_version_flag("--version", std::string("adept-sim ") + somaplan::kVersionLine);
   Options options;
+  declare_options(app, options);
   try {
-    options = parse_options(argc, argv);
-  } catch (const somaplan::InputError& e) {
-    std::fprintf(stderr, "adept-sim: %s\n", e.what());
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help and --version exit 0
+  }
+  if (!options.pty_link.empty()) options.pty = true;
+  if (!options.pty && options.tcp_port < 0) {
+    std::fprintf(stderr, "adept-sim: give --pty, --pty-link or --tcp-port\n");
     return 2;
   }
   sim::ProgramStore store;
   for (const std::string& file : options.load) {
-    std::ifstream in(file);
-    if (!in) {
-      std::fprintf(stderr, "adept-sim: cannot read %s\n", file.c_str());
-      return 2;
-    }
-    std::stringstream ss;
-    ss << in.rdbuf();
     try {
-      for (const auto& p : somaplan::link::parse_module(ss.str()))
+      for (const auto& p : somaplan::link::parse_module(read_text(file)))
         store.put({p.name, p.params, p.body});
     } catch (const somaplan::InputError& e) {
       std::fprintf(stderr, "adept-sim: %s: %s\n", file.c_str(), e.what());

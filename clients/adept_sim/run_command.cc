@@ -6,10 +6,11 @@
 #include <sstream>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 #include "adept_sim/val2/program.h"
 #include "adept_sim/world/run.h"
 #include "somaplan/core/errors.h"
-#include "somaplan/core/options.h"
 #include "somaplan/input/io.h"
 #include "somaplan/input/library.h"
 #include "somaplan/plan/plan_json.h"
@@ -18,31 +19,51 @@ namespace somaplan::adept_sim {
 
 namespace {
 
-constexpr const char* kRunUsage =
-    R"(usage: adept-sim run MODULE.v2 [--expect SHAPE] [--locations F] [--layout F]
-                      [--gripper F] [--puzzle NAME] [--main NAME] [--perturb N --seed S] [--json]
+struct RunCommandOptions {
+  std::string module_path, expect_path, locations_path, layout_path, gripper_path;
+  std::string puzzle_name = "soma", main_name = "plan";
+  int perturb = 0;
+  uint64_t seed = 1;
+  bool json = false;
+};
 
-Executes the module's main program (default "plan") on the simulated work cell: every motion
-swept and checked for collision, grips, releases, falls, pushes; then each part's pose against
-the cells the program builds (docs/val2.md, "What adept-sim executes").
-
-  --expect SHAPE   the built figure must equal this shape (layered text or JSON) up to translation
-  --locations F    taught locations and tables (docs/val2.md, "The work cell"; default layout)
-  --layout F       the parts' presentations, JSON (default: RULES.md's default layout)
-  --gripper F      the gripper's geometry (docs/val2.md, "The work cell")
-  --puzzle NAME    the parts on the bench (a shipped puzzle; default soma)
-  --main NAME      the program to run (default plan)
-  --perturb N      run N times, each presented part displaced up to half a cubit in x and y
-  --seed S         the displacements' seed (default 1)
-  --json           print the result and the trace as JSON (docs/val2.md, "The trace")
-exit: 0 every run without fault (and the expected shape), 1 a fault or a difference, 2 unreadable
-)";
+// Every option of `adept-sim run`, declared once (CLI11 writes the help).
+void declare_options(CLI::App& app, RunCommandOptions& o) {
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("MODULE.v2", o.module_path, "the module (- for standard input)")->required();
+  app.add_option("--expect", o.expect_path,
+                 "the built figure must equal this shape (layered text or JSON) up to translation");
+  app.add_option("--locations", o.locations_path,
+                 "taught locations and tables (docs/val2.md, \"The work cell\"; default layout)");
+  app.add_option("--layout", o.layout_path,
+                 "the parts' presentations, JSON (default: RULES.md's default layout)");
+  app.add_option("--gripper", o.gripper_path, "the gripper's geometry (docs/val2.md, \"The work cell\")");
+  app.add_option("--puzzle", o.puzzle_name, "the parts on the bench (a shipped puzzle)")
+      ->capture_default_str();
+  app.add_option("--main", o.main_name, "the program to run")->capture_default_str();
+  app.add_option("--perturb", o.perturb,
+                 "run N times, each presented part displaced up to half a cubit in x and y")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--seed", o.seed, "the displacements' seed")
+      ->capture_default_str()
+      ->check(CLI::Range(uint64_t{0}, uint64_t{1} << 40));
+  app.add_flag("--json", o.json, "print the result and the trace as JSON (docs/val2.md, \"The trace\")");
+  app.footer(
+      "exit: 0 every run without fault (and the expected shape), 1 a fault or a difference, 2\n"
+      "unreadable or bad usage");
+}
 
 struct Unreadable : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The whole file, or standard input for "-".
 std::string slurp(const std::string& path) {
+  if (path == "-") {
+    std::stringstream ss;
+    ss << std::cin.rdbuf();
+    return ss.str();
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Unreadable(path + ": cannot read the file");
   std::stringstream ss;
@@ -59,53 +80,28 @@ nlohmann::json cells_json(const Cells& cells) {
 }  // namespace
 
 int run_command(int argc, char** argv) {
-  std::string module_path, expect_path, locations_path, layout_path, gripper_path;
-  std::string puzzle_name = "soma", main_name = "plan";
-  int perturb = 0;
-  uint64_t seed = 1;
-  bool json = false;
+  CLI::App app(
+      "Executes the module's main program on the simulated work cell: every motion swept and\n"
+      "checked for collision, grips, releases, falls, pushes; then each part's pose against the\n"
+      "cells the program builds (docs/val2.md, \"What adept-sim executes\").",
+      "adept-sim run");
+  RunCommandOptions opts;
+  declare_options(app, opts);
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw InputError("missing_value", a, "needs a value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
-        std::fputs(kRunUsage, stdout);
-        return 0;
-      } else if (a == "--expect") {
-        expect_path = value();
-      } else if (a == "--locations") {
-        locations_path = value();
-      } else if (a == "--layout") {
-        layout_path = value();
-      } else if (a == "--gripper") {
-        gripper_path = value();
-      } else if (a == "--puzzle") {
-        puzzle_name = value();
-      } else if (a == "--main") {
-        main_name = value();
-      } else if (a == "--perturb") {
-        perturb = static_cast<int>(parse_integer_option(a, value(), 1, 100000));
-      } else if (a == "--seed") {
-        seed = static_cast<uint64_t>(parse_integer_option(a, value(), 0, 1L << 40));
-      } else if (a == "--json") {
-        json = true;
-      } else if (!a.empty() && a[0] == '-') {
-        throw InputError("bad_option", a, "unknown option (see adept-sim run --help)");
-      } else if (module_path.empty()) {
-        module_path = a;
-      } else {
-        throw InputError("bad_option", a, "only one module");
-      }
-    }
-    if (module_path.empty())
-      throw InputError("missing_module", "", "give the module: adept-sim run MODULE.v2");
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "adept-sim: %s\n", e.what());
-    return 2;
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help exits 0
   }
+  const std::string& module_path = opts.module_path;
+  const std::string& expect_path = opts.expect_path;
+  const std::string& locations_path = opts.locations_path;
+  const std::string& layout_path = opts.layout_path;
+  const std::string& gripper_path = opts.gripper_path;
+  const std::string& puzzle_name = opts.puzzle_name;
+  const std::string& main_name = opts.main_name;
+  const int perturb = opts.perturb;
+  const uint64_t seed = opts.seed;
+  const bool json = opts.json;
 
   // Everything the run needs, read before anything moves: a file that cannot be read is exit 2.
   std::string text;

@@ -7,8 +7,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
+
+#include <CLI/CLI.hpp>
 
 #include "client/fetch.h"
 #include "client/http.h"
@@ -18,41 +21,12 @@
 #include "link/tcp.h"
 #include "link/terminal.h"
 #include "somaplan/core/errors.h"
-#include "somaplan/core/options.h"
 #include "somaplan/version.h"
 
 namespace {
 
 namespace lk = somaplan::link;
 namespace cl = somaplan::client;
-
-constexpr const char* kUsage = R"(usage: somaplan-client SOURCE [--out FILE] [LINK [--execute]]
-
-source (one):
-  --job ID | --plan ID | --shape HASH    fetch from the daemon (--server, --token)
-  --file FILE                            a .V2 module on disk
-  --server URL        daemon address, e.g. http://127.0.0.1:8420 (default $SOMAPLAN_SERVER)
-  --token TOKEN       bearer token (default $SOMAPLAN_TOKEN)
-  --wait SECONDS      for --job: wait this long for the job to finish (default 0)
-  --text              fetch/save the plain program text instead of the .V2 module
-  --require-digest    refuse a response without a SHA-256 content digest
-  --out FILE          save the program
-
-link to the controller (one):
-  --device PATH [--baud N] [--parity none|even|odd] [--flow none|xonxoff|rtscts]
-  --tcp HOST:PORT     a serial-to-network bridge (or adept-sim --tcp-port)
-  --execute           EXECUTE the main program after loading and report what it prints
-  --main NAME         the program to execute (default: the module's first)
-  --retries N         times a line with a garbled echo is cancelled (Ctrl-U) and typed
-                      again, and further attempts per program after a timeout, a lost
-                      connection or a read-back difference (default 2)
-  --timeout-ms N      wait for each echo and prompt (default 5000)
-  --execute-timeout-ms N   wait for EXECUTE to finish (default 60000)
-  --quiet             no progress
-
-exit status: 0 done; 1 the controller link or the program failed; 2 bad usage or input;
-3 the daemon could not provide a verified program. --version prints the version.
-)";
 
 struct Options {
   std::string server, token;
@@ -68,77 +42,77 @@ struct Options {
   int timeout_ms = 5000, execute_timeout_ms = 60000;
 };
 
-Options parse_options(int argc, char** argv) {
-  Options o;
+// Every option, declared once: CLI11 parses "--opt value" and "--opt=value" and writes the help.
+void declare_options(CLI::App& app, Options& o) {
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   if (const char* s = std::getenv("SOMAPLAN_SERVER")) o.server = s;
   if (const char* t = std::getenv("SOMAPLAN_TOKEN")) o.token = t;
-  int sources = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw somaplan::InputError("missing_value", a, "needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      std::exit(0);
-    } else if (a == "--version") {
-      std::printf("%s %s\n", "somaplan-client", somaplan::kVersionLine);
-      std::exit(0);
-    } else if (a == "--server")
-      o.server = value();
-    else if (a == "--token")
-      o.token = value();
-    else if (a == "--job") {
-      o.by = cl::FetchBy::job;
-      o.id = value();
-      ++sources;
-    } else if (a == "--plan") {
-      o.by = cl::FetchBy::plan;
-      o.id = value();
-      ++sources;
-    } else if (a == "--shape") {
-      o.by = cl::FetchBy::shape;
-      o.id = value();
-      ++sources;
-    } else if (a == "--file") {
-      o.file = value();
-      ++sources;
-    } else if (a == "--wait")
-      o.wait_s = static_cast<double>(somaplan::parse_integer_option(a, value(), 0, 86400));
-    else if (a == "--text")
-      o.text = true;
-    else if (a == "--require-digest")
-      o.require_digest = true;
-    else if (a == "--out")
-      o.out = value();
-    else if (a == "--device")
-      o.device = value();
-    else if (a == "--baud") {
-      o.serial.baud = static_cast<int>(somaplan::parse_integer_option(a, value(), 1, 4000000));
-      lk::check_baud(o.serial.baud);
-    } else if (a == "--parity")
-      o.serial.parity = lk::parse_parity(value());
-    else if (a == "--flow")
-      o.serial.flow = lk::parse_flow(value());
-    else if (a == "--tcp")
-      o.tcp = value();
-    else if (a == "--execute")
-      o.execute = true;
-    else if (a == "--main")
-      o.main_program = value();
-    else if (a == "--retries")
-      o.retries = static_cast<int>(somaplan::parse_integer_option(a, value(), 0, 100));
-    else if (a == "--timeout-ms")
-      o.timeout_ms = static_cast<int>(somaplan::parse_integer_option(a, value(), 1, 3600000));
-    else if (a == "--execute-timeout-ms")
-      o.execute_timeout_ms =
-          static_cast<int>(somaplan::parse_integer_option(a, value(), 1, 86400000));
-    else if (a == "--quiet")
-      o.quiet = true;
-    else
-      throw somaplan::InputError("bad_option", a, "unknown option (see --help)");
-  }
+  auto source = [&app, &o](const char* name, cl::FetchBy by, const char* help) {
+    app.add_option_function<std::string>(
+           name,
+           [&o, by](const std::string& v) {
+             o.by = by;
+             o.id = v;
+           },
+           help)
+        ->group("Source (one)");
+  };
+  source("--job", cl::FetchBy::job, "fetch the plan of job ID from the daemon");
+  source("--plan", cl::FetchBy::plan, "fetch plan ID from the daemon");
+  source("--shape", cl::FetchBy::shape, "fetch the plan of the shape with this hash");
+  app.add_option("--file", o.file, "a .V2 module on disk (- for standard input)")
+      ->group("Source (one)");
+  app.add_option("--server", o.server,
+                 "daemon address, e.g. http://127.0.0.1:8420 (default $SOMAPLAN_SERVER)");
+  app.add_option("--token", o.token, "bearer token (default $SOMAPLAN_TOKEN)");
+  app.add_option("--wait", o.wait_s, "for --job: wait this long for the job to finish")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 86400.0));
+  app.add_flag("--text", o.text, "fetch/save the plain program text instead of the .V2 module");
+  app.add_flag("--require-digest", o.require_digest,
+               "refuse a response without a SHA-256 content digest");
+  app.add_option("--out", o.out, "save the program");
+  const char* link = "Link to the controller (one)";
+  app.add_option("--device", o.device, "a serial device PATH")->group(link);
+  app.add_option("--baud", o.serial.baud, "with --device: the speed")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4000000))
+      ->group(link);
+  app.add_option_function<std::string>(
+         "--parity", [&o](const std::string& v) { o.serial.parity = lk::parse_parity(v); },
+         "with --device: none, even or odd")
+      ->group(link);
+  app.add_option_function<std::string>(
+         "--flow", [&o](const std::string& v) { o.serial.flow = lk::parse_flow(v); },
+         "with --device: none, xonxoff or rtscts")
+      ->group(link);
+  app.add_option("--tcp", o.tcp, "HOST:PORT of a serial-to-network bridge (or adept-sim --tcp-port)")
+      ->group(link);
+  app.add_flag("--execute", o.execute,
+               "EXECUTE the main program after loading and report what it prints");
+  app.add_option("--main", o.main_program, "the program to execute (default: the module's first)");
+  app.add_option("--retries", o.retries,
+                 "times a line with a garbled echo is cancelled (Ctrl-U) and typed again, and "
+                 "further attempts per program after a timeout, a lost connection or a read-back "
+                 "difference")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100));
+  app.add_option("--timeout-ms", o.timeout_ms, "wait for each echo and prompt")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600000));
+  app.add_option("--execute-timeout-ms", o.execute_timeout_ms, "wait for EXECUTE to finish")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 86400000));
+  app.add_flag("--quiet", o.quiet, "no progress");
+  app.footer(
+      "exit status: 0 done; 1 the controller link or the program failed; 2 bad usage or input;\n"
+      "3 the daemon could not provide a verified program.");
+}
+
+// What no single option can check: the combinations.
+void check_options(const CLI::App& app, Options& o) {
+  const size_t sources = app.count("--job") + app.count("--plan") + app.count("--shape") +
+                         app.count("--file");
   if (sources != 1)
     throw somaplan::InputError("bad_usage", "",
                                "give exactly one of --job, --plan, --shape or --file");
@@ -150,8 +124,8 @@ Options parse_options(int argc, char** argv) {
     throw somaplan::InputError("bad_usage", "--execute", "needs a link (--device or --tcp)");
   if (o.text && (!o.device.empty() || !o.tcp.empty()) && !o.file.empty())
     throw somaplan::InputError("bad_usage", "--text", "a --file is loaded as it is");
+  if (!o.device.empty()) lk::check_baud(o.serial.baud);
   o.serial.device = o.device;
-  return o;
 }
 
 void note(const Options& o, const std::string& m) {
@@ -191,6 +165,11 @@ struct Progress {
 };
 
 std::string read_file(const std::string& path) {
+  if (path == "-") {
+    std::stringstream ss;
+    ss << std::cin.rdbuf();
+    return ss.str();
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw somaplan::InputError("unreadable", path, "cannot read the file");
   std::stringstream ss;
@@ -300,8 +279,24 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app(
+      "Fetches a plan's VAL II program from somaplan-daemon, verifies it, saves it, and loads it\n"
+      "into an Adept controller over a serial line or a TCP bridge (docs/controller-link.md).",
+      "somaplan-client");
+  app.set_version_flag("--version", std::string("somaplan-client ") + somaplan::kVersionLine);
+  Options options;
   try {
-    return run(parse_options(argc, argv));
+    declare_options(app, options);
+    app.parse(argc, argv);
+    check_options(app, options);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help and --version exit 0
+  } catch (const somaplan::InputError& e) {
+    std::fprintf(stderr, "somaplan-client: %s\n", e.what());
+    return 2;
+  }
+  try {
+    return run(options);
   } catch (const somaplan::InputError& e) {
     std::fprintf(stderr, "somaplan-client: %s\n", e.what());
     return 2;
