@@ -12,6 +12,7 @@ profile=${1:-test}
 BUILD_PACKAGES=(
   cmake ninja-build g++ pkg-config git ca-certificates
   libboost1.81-dev nlohmann-json3-dev libeigen3-dev libspdlog-dev libsqlite3-dev
+  libcli11-dev                      # the four binaries' one option parser (header-only)
   nodejs npm                        # the dashboard build
   libfcl-dev                        # adept-sim's swept collision checks (issue 11)
 )
