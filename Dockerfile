@@ -5,7 +5,8 @@
 # `docker stop` / `podman stop` wait). For a longer grace raise both, e.g.
 #   docker run --stop-timeout 30 -e SOMAPLAN_GRACE=20 ...
 # Build stage: Debian bookworm's packages from tools/install-deps.sh's build profile (no test
-# tools), plus the dashboard's npm packages from the npm registry.
+# tools; it includes libcli11-dev, the binaries' header-only option parser, which the run stage
+# does not need), plus the dashboard's npm packages from the npm registry.
 
 # Pinned bases (a dated bookworm release; slim to run). BASE and RUN_BASE may name a local image
 # of the same release (tools/image-test.sh makes one with debootstrap where no registry is

@@ -59,7 +59,8 @@ install(FILES ${PROJECT_BINARY_DIR}/somaplanConfig.cmake
               ${PROJECT_BINARY_DIR}/somaplanConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/somaplan)
 
-# `cpack -G DEB` in the build directory: a bookworm package installing under /usr (the unit
+# `cpack -G DEB` in the build directory (built with tools/install-deps.sh's build profile, which
+# has libcli11-dev; CLI11 is header-only, so it adds nothing to Depends): a bookworm package installing under /usr (the unit
 # in /usr/lib/systemd/system, the config as a conffile in /etc) whatever the configured prefix.
 set(CPACK_PACKAGE_NAME somaplan)
 set(CPACK_PACKAGE_VENDOR "somaplan")
