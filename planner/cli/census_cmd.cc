@@ -3,47 +3,28 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "assembly_args.h"
 #include "commands.h"
 #include "progress.h"
 #include "somaplan/assemble/assembly.h"
-#include "somaplan/core/options.h"
 #include "somaplan/solve/solver.h"
 
 namespace somaplan::cli {
 
 namespace {
 
-const char* kCensusUsage =
-    "usage: somaplan census --shape NAME|--shape-file F [--parts NAME|--parts-file F]\n"
-    "                       [--layout F] [--robot F] [--json] [--threads N]\n";
-
-}  // namespace
-
-int census_command(const Args& args) {
-  for (const std::string& a : args) {
-    if (a == "--help" || a == "-h") {
-      std::fputs(kCensusUsage, stdout);
-      return 0;
-    }
-  }
-  AssemblyProblem problem;
-  std::vector<std::string> rest = parse_assembly_problem(args, &problem);
+struct CensusOptions {
+  AssemblyOptions problem;
   bool json = false;
   int threads = SolverOptions{}.threads;
-  for (size_t i = 0; i < rest.size(); ++i) {
-    const std::string& a = rest[i];
-    if (a == "--json") {
-      json = true;
-    } else if (a == "--threads" && i + 1 < rest.size()) {
-      threads = static_cast<int>(parse_integer_option(a, rest[++i], 1, 256));
-    } else {
-      std::fputs(kCensusUsage, stderr);
-      throw InputError("usage", a, "unknown option '" + a + "'");
-    }
-  }
+};
+
+int run_census(const CensusOptions& o) {
+  const AssemblyProblem problem = load_assembly_problem(o.problem);
+  const bool json = o.json;
   PlanControl control;
   Census c;
   {
@@ -52,7 +33,7 @@ int census_command(const Args& args) {
       return "census: " + ProgressLine::si(n) + " solutions examined, " +
              ProgressLine::si(n / std::max(seconds, 1e-3)) + " per second";
     });
-    c = census(problem.target, problem.parts, problem.layout, problem.robot, &control, threads);
+    c = census(problem.target, problem.parts, problem.layout, problem.robot, &control, o.threads);
   }
   if (json) {
     nlohmann::json j;
@@ -62,9 +43,6 @@ int census_command(const Args& args) {
     j["put_graspable_with_push"] = c.put_graspable_with_push;
     j["pad_cycle"] = c.pad_cycle;
     j["assemblable"] = c.assemblable;
-    // Not RULES.md 8's figures: the stricter reading that the push must settle.
-    j["settled_push"] = {{"put_graspable", c.put_graspable_settled_push},
-                         {"assemblable", c.assemblable_settled_push}};
     nlohmann::json f = nlohmann::json::object();
     for (size_t i = 0; i < c.failures.size(); ++i)
       f[to_string(static_cast<Failure>(i))] = c.failures[i];
@@ -87,11 +65,6 @@ int census_command(const Args& args) {
     std::printf("  assemblable with at most %zu manipulation(s) per part: %llu\n", m,
                 static_cast<unsigned long long>(c.assemblable[m]));
   std::printf("  pad cycles: %llu\n", static_cast<unsigned long long>(c.pad_cycle));
-  std::printf("  where the push must also settle (stricter than RULES.md 4): %llu put-graspable,",
-              static_cast<unsigned long long>(c.put_graspable_settled_push));
-  for (uint64_t a : c.assemblable_settled_push)
-    std::printf(" %llu", static_cast<unsigned long long>(a));
-  std::printf(" assemblable\n");
   std::printf("  verdicts:");
   for (size_t i = 0; i < c.failures.size(); ++i)
     std::printf(" %s %llu", to_string(static_cast<Failure>(i)),
@@ -102,6 +75,18 @@ int census_command(const Args& args) {
       static_cast<unsigned long long>(c.nodes), static_cast<unsigned long long>(c.solver_nodes),
       c.seconds, c.regrasp_seconds, c.ordering_seconds);
   return 0;
+}
+
+}  // namespace
+
+Run census_command(CLI::App& cmd) {
+  auto o = std::make_shared<CensusOptions>();
+  add_assembly_options(cmd, o->problem);
+  cmd.add_flag("--json", o->json, "the counts as JSON");
+  cmd.add_option("--threads", o->threads, "threads the solver and the planning stages run on")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  return [o] { return run_census(*o); };
 }
 
 }  // namespace somaplan::cli

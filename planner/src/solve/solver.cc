@@ -135,6 +135,7 @@ class Search {
     // for kHelperDelay with tasks left, so that a small tree (a Soma figure: a millisecond or
     // less) does not pay for starting and joining threads.
     std::vector<std::thread> pool;
+    pool.reserve(threads);
     auto work = [&](Worker& w, auto&& between_tasks) {
       for (size_t t; (t = next.fetch_add(1)) < tasks.size() && !stop_.load();) {
         poll(w);  // a look at the cancel flag per task, too: a small tree has few polls
