@@ -1,10 +1,11 @@
 # sim_tests: the VAL II interpreter and the simulated work cell (clients/adept_sim/val2, world):
-# the planner's programs executed as motion, the mutation table, `adept-sim run`.
+# the planner's programs executed as motion, perturbed runs, the mutation table, `adept-sim run`.
 # sim_slow_tests (ctest label "slow"): every shipped figure with a plan.
 if(NOT TARGET somaplan_sim)
   return()  # clients/ not built
 endif()
-add_executable(sim_tests interpreter_test.cc figures_test.cc mutation_test.cc cli_test.cc)
+add_executable(sim_tests interpreter_test.cc figures_test.cc mutation_test.cc cli_test.cc
+                         perturb_test.cc)
 target_link_libraries(sim_tests PRIVATE somaplan_sim somaplan_planner GTest::gtest_main)
 add_dependencies(sim_tests adept-sim somaplan)
 target_compile_definitions(sim_tests PRIVATE SOMAPLAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
