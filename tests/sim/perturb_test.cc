@@ -22,7 +22,7 @@ TEST(SimPerturb, EachPartDisplacedTowardEveryCornerOfTheEnvelopeBuilds) {
   for (size_t i = 0; i < plan.steps.size(); ++i) {
     const std::string& part = plan.steps[i].part;
     screws += part == "left" || part == "right";
-    for (const Eigen::Vector2d corner :
+    for (const Eigen::Vector2d& corner :
          {Eigen::Vector2d(0.45, 0.45), Eigen::Vector2d(0.45, -0.45), Eigen::Vector2d(-0.45, 0.45),
           Eigen::Vector2d(-0.45, -0.45)}) {
       sim::RunOptions options;
@@ -31,7 +31,9 @@ TEST(SimPerturb, EachPartDisplacedTowardEveryCornerOfTheEnvelopeBuilds) {
       const sim::RunResult r = simulate(plan, module, options);
       EXPECT_TRUE(r.ok) << part << " displaced (" << corner.x() << ", " << corner.y()
                         << ") cubit: " << r.fault;
-      EXPECT_EQ(r.built, sorted(plan.target.cells)) << part;
+      if (r.ok) {
+        EXPECT_EQ(r.built, sorted(plan.target.cells)) << part;
+      }
       ++runs;
     }
   }
@@ -42,7 +44,7 @@ TEST(SimPerturb, EachPartDisplacedTowardEveryCornerOfTheEnvelopeBuilds) {
 // Whole perturbed runs (every part displaced, as `adept-sim run --perturb N --seed S`) of a few
 // figures' best plans all build their figure.
 TEST(SimPerturb, PerturbedRunsOfAFewFiguresAllBuild) {
-  for (const std::string figure : {"cube", "steps", "chair", "tugboat"}) {
+  for (const char* figure : {"cube", "steps", "chair", "tugboat"}) {
     const Plan plan = sim_plans(figure, 1, {}).at(0);
     const std::string module = val2_for_plan(plan, plan.robot, true);
     int built = 0;
