@@ -100,19 +100,30 @@ void check_arguments(const Plan& plan, const std::string& what) {
     EXPECT_EQ(pc.args[6].number, s.pad_y) << at << ": the y pad offset is the step's, in pads";
     EXPECT_EQ(pc.args[7].name, "drop") << at;
 
-    // zpatget: the part's faces along each pat direction, from the gripped cubie's column.
+    // zpatget: the part's faces along each pat direction, from the gripped cubie's column, and
+    // each face's push line: a column (across the fingers) holding a cubie at that face.
     const Val2Call& zp = *b[0];
     for (int k = 0; k < 2; ++k) {
-      const Cell dir = roll_finger_vector(roll(zp.args[1 + 3 * k]));
+      const Cell dir = roll_finger_vector(roll(zp.args[1 + 5 * k])), across{-dir.y, dir.x, 0};
       int lo = 1 << 30, hi = -(1 << 30);
       for (Cell c : s.presented) {
         lo = std::min(lo, dot(c - s.acquire_grasp.cubie, dir));
         hi = std::max(hi, dot(c - s.acquire_grasp.cubie, dir));
       }
-      EXPECT_EQ(zp.args[2 + 3 * k].number, lo - 0.5) << at << ": pat " << k << "'s near face";
-      EXPECT_EQ(zp.args[3 + 3 * k].number, hi + 0.5) << at << ": pat " << k << "'s far face";
+      EXPECT_EQ(zp.args[2 + 5 * k].number, lo - 0.5) << at << ": pat " << k << "'s near face";
+      EXPECT_EQ(zp.args[3 + 5 * k].number, hi + 0.5) << at << ": pat " << k << "'s far face";
+      for (int side = 0; side < 2; ++side) {
+        const double line = zp.args[4 + 5 * k + side].number;
+        bool meets = false;
+        for (Cell c : s.presented)
+          meets = meets || (dot(c - s.acquire_grasp.cubie, dir) == (side ? hi : lo) &&
+                            dot(c - s.acquire_grasp.cubie, across) == line);
+        EXPECT_TRUE(meets) << at << ": pat " << k << (side ? "'s far" : "'s near")
+                           << " push runs on line " << line
+                           << ", which holds no cubie at that face";
+      }
     }
-    EXPECT_NE(roll_axis(roll(zp.args[1])), roll_axis(roll(zp.args[4])))
+    EXPECT_NE(roll_axis(roll(zp.args[1])), roll_axis(roll(zp.args[6])))
         << at << ": one pat along x, one along y";
 
     // zget / zpick: the acquisition, its fingers along the plan's acquisition axis.

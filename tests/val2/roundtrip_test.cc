@@ -4,11 +4,11 @@
 
 #include <string>
 
+#include "somaplan/assemble/wrist.h"
 #include "somaplan/check/check.h"
 #include "somaplan/core/errors.h"
 #include "somaplan/val2/val2.h"
 #include "somaplan/val2/val2_parse.h"
-#include "somaplan/assemble/wrist.h"
 #include "val2_support.h"
 
 namespace somaplan {
@@ -170,6 +170,15 @@ TEST(Val2Parse, ErrorsNameTheLine) {
     const size_t comma = t.find("), ", at) + 3;  // the first face of the first pat
     t.replace(comma, t.find(',', comma) - comma, "-3.5");
     expect_error(t, header, "val2_plan", line, "do not fit");
+  }
+  {  // a push line of zpatget that meets no cubie at its face
+    std::string t = good;
+    const int line = line_of(t, "CALL zpatget(");
+    const size_t at = t.find("CALL zpatget(");
+    size_t comma = t.find("), ", at) + 3;  // the first pat's faces, then its lines
+    comma = t.find(", ", comma) + 2;
+    t.replace(comma, t.find(',', comma) - comma, "7");
+    expect_error(t, header, "val2_plan", line, "meets no cubie");
   }
   {  // a wrong number of arguments
     std::string t = good;

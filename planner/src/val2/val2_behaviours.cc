@@ -52,28 +52,34 @@ constexpr std::string_view kLibrary = R"VAL(.PROGRAM zjustz(loc, base, h)
   MOVES to
   DEPARTS clear
 .END
-.PROGRAM zpat1(loc, lo, hi)
+.PROGRAM zpat1(loc, lo, hi, alo, ahi)
 ; One pat along the fingers (tool Y) of loc, a location at the table surface.
 ; lo, hi: the part's faces along that direction, cubits from loc (lo < 0 < hi).
-; The fingertips work half a cubit above the table (the bottom layer), start
-;   half a cubit and one pad outside each face, and drive it to its nominal place.
+; alo, ahi: the line of each face's push, cubits across the fingers (tool X)
+;   from loc: a column of the part that reaches that face. Along a column whose
+;   own end stops short of the face the fingertips would stop in the air.
+; The fingertips work half a cubit above the table (they meet every layer of
+;   the column), start half a cubit and one pad outside each face (outside the
+;   whole part: they come down on nothing) and drive it to its nominal place.
 ; Input range: each face within half a cubit of nominal, rotation under 45 deg.
+;   Across the fingers the lines need no correction first: a column displaced
+;   half a cubit still overlaps the fingertips' width.
 ; Output: the faces at lo and hi to within the fingertips' repeatability.
-  CALL zpush(loc:TRANS(0, (lo-0.5)*cubit-gap, -0.5*cubit), loc:TRANS(0, lo*cubit, -0.5*cubit))
-  CALL zpush(loc:TRANS(0, (hi+0.5)*cubit+gap, -0.5*cubit), loc:TRANS(0, hi*cubit, -0.5*cubit))
+  CALL zpush(loc:TRANS(alo*cubit, (lo-0.5)*cubit-gap, -0.5*cubit), loc:TRANS(alo*cubit, lo*cubit, -0.5*cubit))
+  CALL zpush(loc:TRANS(ahi*cubit, (hi+0.5)*cubit+gap, -0.5*cubit), loc:TRANS(ahi*cubit, hi*cubit, -0.5*cubit))
 .END
-.PROGRAM zpatget(base, r1, lo1, hi1, r2, lo2, hi2)
+.PROGRAM zpatget(base, r1, lo1, hi1, alo1, ahi1, r2, lo2, hi2, alo2, ahi2)
 ; Pats a presented part into place before zget or zpick.
 ; base: the part's taught location (see zjustz).
 ; r1, r2: RZ(-roll): the pats are along the fingers of base:r1, then base:r2
 ;   (one along the presentation frame's y, one along its x).
 ; lo1, hi1, lo2, hi2: the part's faces along each, cubits from the gripped
-;   cubie's column centre.
+;   cubie's column centre; alo1 .. ahi2: each face's push line (see zpat1).
 ; Input range: half a cubit, 45 degrees (the presentation rule).
-; Output: well inside zget's and zpick's capture range (spring along the fingers,
-;   half a cubit across them).
-  CALL zpat1(base:r1, lo1, hi1)
-  CALL zpat1(base:r2, lo2, hi2)
+; Output: the part at its nominal place along both axes, well inside zget's
+;   and zpick's capture range (spring along the fingers, half a cubit across).
+  CALL zpat1(base:r1, lo1, hi1, alo1, ahi1)
+  CALL zpat1(base:r2, lo2, hi2, alo2, ahi2)
 .END
 .PROGRAM zget(loc, first)
 ; Gets a presented part with the double grip: grasp, release, turn 90 degrees

@@ -45,14 +45,28 @@ Cell axis_vector(FingerAxis a) {
   return a == FingerAxis::x ? Cell{1, 0, 0} : Cell{0, 1, 0};
 }
 
-// The part's faces along a horizontal direction d, cubits from the centre of g's column.
-std::pair<double, double> extents(const Cells& cells, Cell g, Cell d) {
+// One pat of zpatget along a horizontal direction d: the part's two faces along d (cubits from
+// the centre of g's column) and, for each, the line its push runs on (cubits across the fingers,
+// along Rz(90)*d, from g's column): a column holding a cubie at that face, g's own when it can.
+// A push along a column whose own end stops short of the part's face ends in the air.
+struct Pat {
+  double lo = 0, hi = 0;
+  int lo_line = 0, hi_line = 0;
+};
+Pat pat_along(const Cells& cells, Cell g, Cell d) {
+  const Cell across{-d.y, d.x, 0};
   int lo = dot(cells.front() - g, d), hi = lo;
-  for (Cell c : cells) {
-    lo = std::min(lo, dot(c - g, d));
-    hi = std::max(hi, dot(c - g, d));
-  }
-  return {lo - 0.5, hi + 0.5};
+  for (Cell c : cells) lo = std::min(lo, dot(c - g, d)), hi = std::max(hi, dot(c - g, d));
+  auto line = [&](int face) {
+    int best = 1 << 30;
+    for (Cell c : cells) {
+      const int a = dot(c - g, across);
+      if (dot(c - g, d) == face && (std::abs(a) < std::abs(best) || (a == -best && a < 0)))
+        best = a;
+    }
+    return best;
+  };
+  return {lo - 0.5, hi + 0.5, line(lo), line(hi)};
 }
 
 // The gripped cubie's cell at the put: displaced for the pushed part.
@@ -171,10 +185,13 @@ std::string emit_plan_program(const Plan& plan, const WristPlan& wrist,
       throw std::logic_error("emit_plan_program: wrist plan manipulations do not match");
     const Cell g = step.acquire_grasp.cubie;
     s += "; ----- The placing of " + comment_text(step.part) + " -----\n";
-    const auto [ylo, yhi] = extents(step.presented, g, roll_finger_vector(w.pat_y_roll));
-    const auto [xlo, xhi] = extents(step.presented, g, roll_finger_vector(w.pat_x_roll));
-    s += "  CALL zpatget(" + step.location + ", " + rz(w.pat_y_roll) + ", " + num(ylo) + "," +
-         num(yhi) + ", " + rz(w.pat_x_roll) + ", " + num(xlo) + "," + num(xhi) + ")\n";
+    s += "  CALL zpatget(" + step.location;
+    for (int roll : {w.pat_y_roll, w.pat_x_roll}) {
+      const Pat p = pat_along(step.presented, g, roll_finger_vector(roll));
+      s += ", " + rz(roll) + ", " + num(p.lo) + "," + num(p.hi) + ", " + num(p.lo_line) + "," +
+           num(p.hi_line);
+    }
+    s += ")\n";
     const std::string grip = step.location + ".get:" + rz(w.acquire_roll);
     if (step.acquisition == Acquisition::get) {
       s += "  CALL zget(" + grip + ", RZ(" + num(w.acquire_roll - w.first_roll) + "))\n";

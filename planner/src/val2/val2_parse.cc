@@ -522,8 +522,8 @@ Val2Reading plan_from_val2(std::string_view text, const Val2Header& header,
         bad_plan(call.line, "zpatget after zvpaticube");
       if (phase == Phase::pat || phase == Phase::acquired)
         bad_plan(call.line, "the previous placing (" + step.part + ") has no zput");
-      expect_args(
-          call, {K::name, K::transform, K::number, K::number, K::transform, K::number, K::number});
+      expect_args(call, {K::name, K::transform, K::number, K::number, K::number, K::number,
+                         K::transform, K::number, K::number, K::number, K::number});
       step = Step{};
       rolls = StepRolls{};
       step.location = call.args[0].name;
@@ -539,12 +539,12 @@ Val2Reading plan_from_val2(std::string_view text, const Val2Header& header,
       step.part = pres->part;
       step.presented = pres->cells;
       rolls.pat_y_roll = roll_of(call.args[1], call, 2, "");
-      rolls.pat_x_roll = roll_of(call.args[4], call, 5, "");
+      rolls.pat_x_roll = roll_of(call.args[6], call, 7, "");
       // The pats give the part's faces from the gripped cubie's column: that cubie's x and y.
       std::optional<int> gx, gy;
       for (int k = 0; k < 2; ++k) {
         const int roll = k == 0 ? rolls.pat_y_roll : rolls.pat_x_roll;
-        const double lo = call.args[2 + 3 * k].number, hi = call.args[3 + 3 * k].number;
+        const double lo = call.args[2 + 5 * k].number, hi = call.args[3 + 5 * k].number;
         const Cell d = roll_finger_vector(roll);
         int mn = dot(step.presented.front(), d), mx = mn;
         for (Cell c : step.presented) mn = std::min(mn, dot(c, d)), mx = std::max(mx, dot(c, d));
@@ -558,6 +558,21 @@ Val2Reading plan_from_val2(std::string_view text, const Val2Header& header,
       }
       if (!gx || !gy) bad_plan(call.line, "zpatget must pat once along x and once along y");
       step.acquire_grasp.cubie = {*gx, *gy, 0};
+      // Each face's push line (across the fingers) is a column with a cubie at that face.
+      for (int k = 0; k < 4; ++k) {
+        const int roll = k < 2 ? rolls.pat_y_roll : rolls.pat_x_roll;
+        const Cell d = roll_finger_vector(roll), across{-d.y, d.x, 0};
+        const double face = call.args[2 + (k / 2) * 5 + k % 2].number;
+        const double line = call.args[4 + (k / 2) * 5 + k % 2].number;
+        bool found = false;
+        for (Cell c : step.presented)
+          found = found || (dot(c - step.acquire_grasp.cubie, d) == face + (k % 2 ? -0.5 : 0.5) &&
+                            dot(c - step.acquire_grasp.cubie, across) == line);
+        if (!found)
+          bad_plan(call.line, "zpatget's push line " + std::to_string(line) +
+                                  " meets no cubie at face " + std::to_string(face) +
+                                  " of the part presented at " + step.location);
+      }
       phase = Phase::pat;
       continue;
     }
