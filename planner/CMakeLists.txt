@@ -8,8 +8,6 @@ target_include_directories(somaplan_planner
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(somaplan_planner PUBLIC nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(somaplan_planner PRIVATE
-  SOMAPLAN_DATA_DIR="${SOMAPLAN_DATA_DIR}")
 set_target_properties(somaplan_planner PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME planner)
 # The name find_package(somaplan) gives it, so a parent project's add_subdirectory agrees.
 add_library(somaplan::planner ALIAS somaplan_planner)
