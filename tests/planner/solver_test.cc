@@ -320,11 +320,26 @@ TEST(Solver, CubeDistinctNodeCounts) {
 TEST(Solver, SplitTasksStartFromTheirSnapshot) {
   SolverOptions one = one_thread(), two;
   two.threads = 2;
-  const SolveStats a = solve(box(3, 3, 3), soma_parts(), SolveMode::distinct, one, nullptr, {});
-  const SolveStats b = solve(box(3, 3, 3), soma_parts(), SolveMode::distinct, two, nullptr, {});
+  one.expand_orbits = two.expand_orbits = false;  // the direct count: too large to stay unsplit
+  const SolveStats a = solve(box(3, 3, 3), soma_parts(), SolveMode::count, one, nullptr, {});
+  const SolveStats b = solve(box(3, 3, 3), soma_parts(), SolveMode::count, two, nullptr, {});
   EXPECT_GT(b.tasks, 100u);
   EXPECT_EQ(a.nodes, b.nodes);
   EXPECT_LE(b.placements_tried, a.placements_tried + a.placements_tried / 4);
+}
+
+// A small tree is searched unsplit on one thread even when two are asked for (the cube's 240
+// classes: 2421 nodes, within the small-tree budget); the same tree, node for node.
+TEST(Solver, SmallTreeIsNotSplit) {
+  SolverOptions o;
+  o.threads = 2;
+  SolveControl control;
+  const SolveStats st = solve(box(3, 3, 3), soma_parts(), SolveMode::distinct, o, &control, {});
+  EXPECT_EQ(st.solutions, 240u);
+  EXPECT_EQ(st.nodes, 2421u);
+  EXPECT_LT(st.tasks, 20u);
+  EXPECT_EQ(control.nodes.load(), st.nodes);
+  EXPECT_EQ(control.solutions.load(), 240u);
 }
 
 // The live search cuts dead children before they exist: far fewer nodes than the source's

@@ -33,6 +33,9 @@ using detail::Bitmask;
 using detail::Expansion;
 
 constexpr int kPollInterval = 4096;  // nodes between looks at the cancel flag
+// Nodes within which a tree counts as small: searched unsplit on one thread (see
+// Search::small_tree_searched).
+constexpr uint64_t kSmallTree = uint64_t{1} << 14;
 // Search time on one thread before the others are started (see Search::run).
 constexpr std::chrono::microseconds kHelperDelay{500};
 
@@ -123,7 +126,9 @@ class Search {
 
   SolveStats run() {
     const auto start = std::chrono::steady_clock::now();
-    std::vector<Task> tasks = root_tasks();
+    std::vector<Task> base = base_tasks();
+    if (small_tree_searched(base)) return finish(start);
+    std::vector<Task> tasks = root_tasks(std::move(base));
     int threads = std::max(1, options_.threads);
     if (mode_ == SolveMode::first) threads = 1;
     threads = std::min<int>(threads, static_cast<int>(tasks.size()));
@@ -159,6 +164,10 @@ class Search {
     work(workers[0], start_helpers);
     for (auto& t : pool) t.join();
     for (const Worker& w : workers) add_counts(w);
+    return finish(start);
+  }
+
+  SolveStats finish(std::chrono::steady_clock::time_point start) {
     stats_.placements = ex_.placements.size();
     stats_.rotations_removed = ex_.rotations_removed;
     stats_.sticking_up_orientations = ex_.sticking_up_orientations;
@@ -232,13 +241,53 @@ class Search {
 
   // ---- Root tasks -------------------------------------------------------------------------
 
-  std::vector<Task> root_tasks() {
+  // The tasks before any split: the symmetry representatives, or the root alone.
+  std::vector<Task> base_tasks() {
     std::vector<Task> tasks;
     if ((mode_ == SolveMode::distinct || expand_orbits_) && ex_.symmetries.size() > 1) {
       tasks = symmetry_breaking_tasks();
     } else {
       tasks.push_back({});
     }
+    return tasks;
+  }
+
+  // A small tree is not split (split_tasks would cut a Soma figure's ~1k-node tree into
+  // hundreds of tasks, costing more than the second core gives): with no sink to call (so an
+  // abandoned trial leaves no trace), the base tasks are first searched on this thread alone
+  // within kSmallTree nodes. True when that finished the search; its counts are then the
+  // result. Otherwise everything it did is dropped and the search runs split as usual (the
+  // counts and the tree are the same either way; at most kSmallTree nodes are wasted).
+  bool small_tree_searched(const std::vector<Task>& base) {
+    if (!live_ || options_.threads <= 1 || sink_ || mode_ == SolveMode::first) return false;
+    if (control_ && (control_->cancel.load() || (control_->should_stop && control_->should_stop())))
+      return false;  // stopped already: the usual path says so
+    Worker w(ex_, parts_.size());
+    SolveControl* const control = control_;
+    control_ = nullptr;  // the trial's progress is not reported (it may be dropped)
+    budget_ = kSmallTree;
+    for (const Task& t : base) {
+      run_live_task(w, t, nullptr);
+      if (stop_.load()) break;
+    }
+    budget_ = 0;
+    control_ = control;
+    if (stop_.load()) {  // over budget (cancellation is not looked at during the trial)
+      stop_.store(false);
+      return false;
+    }
+    add_counts(w);
+    stats_.tasks = base.size();
+    if (control_) {
+      control_->nodes.fetch_add(w.nodes);
+      control_->solutions.fetch_add(w.solutions);
+      control_->tasks_total.store(base.size());
+      control_->tasks_done.store(base.size());
+    }
+    return true;
+  }
+
+  std::vector<Task> root_tasks(std::vector<Task> tasks) {
     // Split further until both cores have enough pieces to balance (one level at a time).
     const size_t wanted = options_.threads > 1 && mode_ != SolveMode::first
                               ? static_cast<size_t>(std::max(1, options_.split_tasks))
@@ -670,6 +719,10 @@ class Search {
 
   void dfs_live(Worker& w, int depth, const Mask& occupied) {
     ++w.nodes;
+    if (budget_ != 0 && w.nodes > budget_) {  // the small-tree trial ran over
+      stop_.store(true);
+      return;
+    }
     if (++w.unflushed_nodes >= kPollInterval) poll(w);
     if (occupied == full_) {
       leaf(w, depth);
@@ -903,6 +956,7 @@ class Search {
   bool simd_ = false;             // ... narrowing with AVX2 (one-word boards)
   Level root_;                    // the live list of the empty board
   std::vector<Level> snapshots_;  // per task of the live split: its live list, or none
+  uint64_t budget_ = 0;           // nodes allowed during the small-tree trial; 0 = no limit
   std::vector<Mask> halo_;        // per placement: the cubicles face-adjacent to it, outside it
   int smallest_part_ = 0;         // cubies in the smallest part
 
