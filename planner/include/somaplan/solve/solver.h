@@ -12,7 +12,8 @@
 // Threading: Mode::all and Mode::count and Mode::distinct split the tree a few levels down into
 // a few hundred tasks taken from a shared counter by options.threads threads (each task starts
 // from the live list the split left it; the calling thread searches alone for the first half
-// millisecond, so a small tree pays for no threads). The sink is then
+// millisecond, so a small tree pays for no threads; with no sink, a tree of at most 16k nodes
+// is searched unsplit on the calling thread before any split). The sink is then
 // called from those threads, one call at a time (or concurrently with concurrent_sink); with
 // threads == 1 solutions arrive in a deterministic order.
 #pragma once
