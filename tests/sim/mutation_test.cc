@@ -1,6 +1,6 @@
 // The behaviour library and the emitted program, mutated the ways a bug would change them: each
 // mutant must stop with the fault the mutation causes, while the unmutated program runs clean.
-// One table row per mutation (issue 11's list).
+// One table row per mutation (issue 11's list); and the wrist's range (SimWrist).
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -139,6 +139,40 @@ TEST(SimMutations, EachMutationIsCaughtWithItsFault) {
     EXPECT_NE(r.fault.find(m.expect), std::string::npos) << m.name << ": " << r.fault;
     EXPECT_NE(r.fault.find("program "), std::string::npos) << m.name << ": " << r.fault;
   }
+}
+
+// The roll joint: a program whose grips the wrist cannot reach stops, though the motion is
+// otherwise the same. The bathtub planned for a wrist of -90..90 builds
+// (the cube's best plans for it stop at the open finding of an unstable displaced pose); the same
+// program with one pat turned half round (RZ(0) to RZ(-180): the closed fingertips are symmetric,
+// so the pat is geometrically the same) stops at that pat; and the cube's program for the default
+// robot, with grips at roll 180, stops on that narrow wrist.
+TEST(SimWrist, AGripOutsideTheWristRangeIsAFault) {
+  RobotSettings narrow;
+  narrow.wrist_roll_min_deg = -90;
+  narrow.wrist_roll_max_deg = 90;
+  const Plan plan = testing::sim_plans("bathtub", 1, narrow).at(0);
+  const std::string module = val2_for_plan(plan, plan.robot, true);
+  ASSERT_TRUE(simulate(plan, module).ok);
+  const std::regex pat_x(R"((CALL zpatget\([^\n]*), RZ\(0\),)");
+  ASSERT_TRUE(std::regex_search(module, pat_x)) << "a pat at roll 0";
+  const std::string turned =
+      std::regex_replace(module, pat_x, "$1, RZ(-180),", std::regex_constants::format_first_only);
+  sim::RunResult r = simulate(plan, turned);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.fault.find("the wrist cannot roll to 180 degrees"), std::string::npos) << r.fault;
+  EXPECT_NE(r.fault.find("program zpush"), std::string::npos) << r.fault;
+  EXPECT_NE(r.fault.find("its range is -90..90"), std::string::npos) << r.fault;
+
+  const Plan wide = testing::sim_plans("cube", 1, {}).at(0);
+  const std::string wide_module = val2_for_plan(wide, wide.robot, true);
+  ASSERT_NE(wide_module.find(":RZ(-180)"), std::string::npos) << "a grip at roll 180";
+  Plan on_narrow = wide;
+  on_narrow.robot = narrow;
+  r = simulate(on_narrow, wide_module);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.fault.find("the wrist cannot roll to"), std::string::npos) << r.fault;
+  EXPECT_TRUE(simulate(wide, wide_module).ok);
 }
 
 }  // namespace

@@ -240,10 +240,40 @@ std::vector<Eigen::Vector3d> CellWorld::pushes(const Motion& m, const val2::Site
   return disp;
 }
 
+double CellWorld::wrist_reading(const Eigen::Isometry3d& target, const val2::Site& site,
+                                const std::string& word) const {
+  const Eigen::Vector3d fingers = target.linear().col(1);  // tool Y
+  if (!options_.wrist_range || std::fabs(fingers.z()) > 1e-6 || cell_.locations.empty())
+    return roll_;
+  const TaughtLocation* near = nullptr;
+  std::string name;
+  for (const auto& [n, l] : cell_.locations)
+    if (!near || (tool_pose(l).translation() - target.translation()).norm() <
+                     (tool_pose(*near).translation() - target.translation()).norm())
+      near = &l, name = n;
+  // At roll r the fingers close along Rz(r)*x of the location frame (wrist.h).
+  const Eigen::Vector3d f = location_frame(*near).linear().transpose() * fingers;
+  const double r = std::atan2(f.y(), f.x()) * 180 / 3.14159265358979;
+  const auto [lo, hi] = *options_.wrist_range;
+  std::optional<double> best;
+  for (int k = -3; k <= 3; ++k) {
+    const double v = r + 360.0 * k;
+    if (v >= lo - 1e-6 && v <= hi + 1e-6 &&
+        (!best || std::fabs(v - roll_) < std::fabs(*best - roll_)))
+      best = v;
+  }
+  if (!best)
+    throw Fault(site, word + ": the wrist cannot roll to " + fmt(r, 0) +
+                          " degrees (modulo 360) from " + name + "'s frame: its range is " +
+                          fmt(lo, 0) + ".." + fmt(hi, 0));
+  return std::round(*best * 1e6) / 1e6;
+}
+
 void CellWorld::move(const std::string& word, const Eigen::Isometry3d& target, bool straight,
                      const val2::Site& site) {
   ++motions_;
   const Eigen::Isometry3d start = tool_;
+  roll_ = wrist_reading(target, site, word);
   if (straight) {
     segment(word, Motion{tool_, target}, site);
   } else {
@@ -259,6 +289,7 @@ void CellWorld::move(const std::string& word, const Eigen::Isometry3d& target, b
   if (options_.trace) {
     nlohmann::json e = {{"event", "motion"}, {"instruction", word},      {"program", site.program},
                         {"line", site.line}, {"from", pose_json(start)}, {"to", pose_json(target)}};
+    e["roll_deg"] = roll_;
     if (!straight) e["via_safe_height"] = true;
     if (!last_pushed_.empty()) e["pushed"] = last_pushed_;
     record(std::move(e));

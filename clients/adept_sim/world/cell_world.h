@@ -16,6 +16,10 @@
 // - OPENI and RELAX release: the part falls straight down onto the table or parts; a fall longer
 //   than the drop allowance plus the fall tolerance, a landing off every table, or an unstable
 //   rest (RULES.md 6, on whatever supports it) is a Fault.
+// - The roll joint (joint 4): at every motion's target, the tool's turn about the vertical from
+//   the nearest taught location's frame (wrist.h's roll, read modulo 360) must have a reading
+//   in the wrist's range; the joint takes the reading nearest its last one. None in range is a
+//   Fault (check_wrist checks the planner's rolls; this checks the program's).
 // Parts stay square to the tables (the simulator models quarter turns only; a release at another
 // angle is a Fault). Motions: the S forms (MOVES, APPROS, DEPARTS) on a straight line with the
 // orientation turning uniformly; the joint-interpolated forms (MOVE, APPRO, DEPART) are the
@@ -25,6 +29,7 @@
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -66,6 +71,9 @@ struct HandSettings {
 struct WorldOptions {
   bool trace = true;
   std::set<std::string> pat_programs = {"zvpaticube"};  // where a push may drive part into part
+  // The roll joint's range, degrees (RobotSettings' wrist_roll_min_deg, _max_deg); none: the
+  // roll is not checked.
+  std::optional<std::pair<double, double>> wrist_range;
 };
 
 class CellWorld : public val2::Robot {
@@ -100,6 +108,10 @@ class CellWorld : public val2::Robot {
                    const std::set<int>& pushed, const val2::Site& site) const;
   void segment(const std::string& word, const Motion& m, const val2::Site& site);
   double safe_height(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const;
+  // The roll joint's reading at target (throws a Fault when none is in range); the last reading
+  // when the wrist is not checked or the fingers are not horizontal.
+  double wrist_reading(const Eigen::Isometry3d& target, const val2::Site& site,
+                       const std::string& word) const;
   std::vector<Eigen::Vector3d> pushes(const Motion& m, const val2::Site& site) const;
   void release(const val2::Site& site);
   void grip(const val2::Site& site);
@@ -118,6 +130,7 @@ class CellWorld : public val2::Robot {
   Eigen::Isometry3d tool_;
   HandState hand_ = HandState::open;
   int held_ = -1;
+  double roll_ = 0;  // the roll joint's reading, degrees (0 at park)
   Eigen::Isometry3d held_rel_ = Eigen::Isometry3d::Identity();  // part pose in the tool frame
   nlohmann::json trace_ = nlohmann::json::array();
   int motions_ = 0;

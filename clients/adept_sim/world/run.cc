@@ -135,6 +135,7 @@ RunResult run_module(const std::vector<val2::Program>& programs, const Plan& pla
     }
     WorldOptions wo;
     wo.trace = options.trace;
+    wo.wrist_range = {plan.robot.wrist_roll_min_deg, plan.robot.wrist_roll_max_deg};
     CellWorld world(cell, hand, std::move(parts), wo);
     val2::Interpreter run(programs, world);
     for (const auto& [name, loc] : cell.locations)
