@@ -126,12 +126,12 @@ TEST_F(Daemon, FigureFromTheDaemonIsAssembledOverPtyAndTcp) {
   EXPECT_EQ(assembled_from(tcp.out),
             somaplan::normalize(somaplan::find_figure("cube")->shape.cells));
 
-  // By shape hash: the same bytes as by job.
+  // By shape hash and the cell's cubit (the default robot's): the same bytes as by job.
   const std::string hash = nlohmann::json::parse(j.body).value("shape_hash", "");
   ASSERT_FALSE(hash.empty()) << j.body;
   const std::string by_shape = dir() + "/by_shape.v2";
   Result shape = run({bin("somaplan-client"), "--server", server_, "--token", token_, "--shape",
-                      hash, "--out", by_shape},
+                      hash, "--cubit-mm", "25.4", "--out", by_shape},
                      dir() + "/client_shape", 30s);
   ASSERT_EQ(shape.status, 0) << shape.err;
   EXPECT_EQ(slurp(by_shape), slurp(saved));

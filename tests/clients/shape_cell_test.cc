@@ -32,48 +32,77 @@ using somaplan::testing::slurp;
 using namespace std::chrono_literals;
 namespace cl = somaplan::client;
 
+// One daemon and the three plans for the whole suite (planning is the slow part); the tests
+// only read.
 class ShapeCell : public ::testing::Test {
  protected:
+  static void SetUpTestSuite() {
+#if SOMAPLAN_HAVE_DAEMON
+    dir_ = ::testing::TempDir() + "/shape_cell_" + std::to_string(::getpid());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    const std::string port_file = dir_ + "/port";
+    daemon_ = new Child({bin("somaplan-daemon"), "--port", "0", "--port-file", port_file,
+                         "--data-dir", dir_ + "/data", "--workers", "2"},
+                        dir_ + "/daemon", false);
+    for (int i = 0; i < 500 && slurp(port_file).empty(); ++i) std::this_thread::sleep_for(10ms);
+    std::string port = slurp(port_file);
+    while (!port.empty() && std::isspace(static_cast<unsigned char>(port.back()))) port.pop_back();
+    if (port.empty()) return;  // SetUp reports it
+    server_ = "http://127.0.0.1:" + port;
+    plan_three();
+#endif
+  }
+  static void TearDownTestSuite() {
+    delete daemon_;
+    daemon_ = nullptr;
+  }
   void SetUp() override {
 #if !SOMAPLAN_HAVE_DAEMON
     GTEST_SKIP() << "this build has no somaplan-daemon target";
 #endif
-    dir_ = ::testing::TempDir() + "/shape_cell_" + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-    const std::string port_file = dir_ + "/port";
-    daemon_ = std::make_unique<Child>(
-        std::vector<std::string>{bin("somaplan-daemon"), "--port", "0", "--port-file", port_file,
-                                 "--data-dir", dir_ + "/data", "--workers", "1"},
-        dir_ + "/daemon", false);
-    for (int i = 0; i < 500 && slurp(port_file).empty(); ++i) std::this_thread::sleep_for(10ms);
-    std::string port = slurp(port_file);
-    ASSERT_FALSE(port.empty()) << slurp(dir_ + "/daemon.err");
-    while (!port.empty() && std::isspace(static_cast<unsigned char>(port.back()))) port.pop_back();
-    server_ = "http://127.0.0.1:" + port;
+    ASSERT_FALSE(server_.empty()) << slurp(dir_ + "/daemon.err");
+    ASSERT_EQ(hash_.size(), 64u) << "the three jobs were not planned: " << cubit_25_.dump()
+                                 << cubit_30_.dump() << cubit_30_swapped_.dump();
   }
 
-  cl::HttpResponse get(const std::string& target) {
+  static cl::HttpResponse get(const std::string& target) {
     return cl::http_request(cl::parse_server_url(server_), "GET", target, "");
   }
 
-  // Submits the request, waits for it to succeed, returns the job view.
-  json plan(const json& request) {
+  static std::string submit(const json& request) {
     cl::HttpResponse r = cl::http_request(cl::parse_server_url(server_), "POST", "/v1/jobs", "",
                                           request.dump(), "application/json");
-    EXPECT_TRUE(r.status == 202 || r.status == 200) << r.status << " " << r.body;
-    const std::string id = json::parse(r.body).value("id", "");
-    for (int i = 0; i < 600; ++i) {
+    return json::parse(r.body, nullptr, false).value("id", "");
+  }
+
+  // Waits for the job to end; returns its view.
+  static json finished(const std::string& id) {
+    for (int i = 0; !id.empty() && i < 1200; ++i) {
       const json j = json::parse(get("/v1/jobs/" + id).body);
-      if (j["state"] != "queued" && j["state"] != "running") {
-        EXPECT_EQ(j["state"], "succeeded") << j.dump();
-        return j;
-      }
+      if (j["state"] != "queued" && j["state"] != "running") return j;
       std::this_thread::sleep_for(50ms);
     }
-    ADD_FAILURE() << "job " << id << " did not finish";
-    return {};
+    return {{"state", "not finished"}, {"id", id}};
+  }
+
+  // The 25.4 mm plan is stored first (the one the old client took); the two 30 mm jobs are
+  // planned by the two workers side by side.
+  static void plan_three() {
+    json layout = somaplan::layout_to_json(somaplan::default_layout(somaplan::soma_parts()));
+    std::swap(layout[0]["location"], layout[1]["location"]);
+    cubit_25_ = finished(submit({{"figure", "cube"}}));
+    const std::string a = submit({{"figure", "cube"}, {"robot", {{"cubit_mm", 30}}}});
+    const std::string b =
+        submit({{"figure", "cube"}, {"robot", {{"cubit_mm", 30}}}, {"layout", layout}});
+    cubit_30_ = finished(a);
+    cubit_30_swapped_ = finished(b);
+    for (const json* j : {&cubit_25_, &cubit_30_, &cubit_30_swapped_})
+      if ((*j)["state"] != "succeeded") return;  // SetUp reports it
+    if (cubit_25_["shape_hash"] != cubit_30_["shape_hash"] ||
+        cubit_25_["shape_hash"] != cubit_30_swapped_["shape_hash"])
+      return;
+    hash_ = cubit_25_["shape_hash"];
   }
 
   // The module the daemon serves for a plan id.
@@ -88,18 +117,6 @@ class ShapeCell : public ::testing::Test {
     return run(args, dir_ + "/" + name, 30s);
   }
 
-  void plan_three() {
-    cubit_25_ = plan({{"figure", "cube"}});
-    cubit_30_ = plan({{"figure", "cube"}, {"robot", {{"cubit_mm", 30}}}});
-    json layout = somaplan::layout_to_json(somaplan::default_layout(somaplan::soma_parts()));
-    std::swap(layout[0]["location"], layout[1]["location"]);
-    cubit_30_swapped_ =
-        plan({{"figure", "cube"}, {"robot", {{"cubit_mm", 30}}}, {"layout", layout}});
-    ASSERT_EQ(cubit_25_["shape_hash"], cubit_30_["shape_hash"]);
-    ASSERT_EQ(cubit_25_["shape_hash"], cubit_30_swapped_["shape_hash"]);
-    hash_ = cubit_25_["shape_hash"];
-  }
-
   std::string settings_hash_of(const json& job) {
     const json list = json::parse(get("/v1/shapes/" + hash_ + "/plans?limit=500").body);
     for (const json& p : list["plans"])
@@ -107,15 +124,14 @@ class ShapeCell : public ::testing::Test {
     return "";
   }
 
-  std::string dir_, server_, hash_;
-  std::unique_ptr<Child> daemon_;
-  json cubit_25_, cubit_30_, cubit_30_swapped_;
+  static inline std::string dir_, server_, hash_;
+  static inline Child* daemon_ = nullptr;
+  static inline json cubit_25_, cubit_30_, cubit_30_swapped_;
 };
 
 // The failure as the issue found it: --shape alone took the first plan listed (the 25.4 mm
 // one, planned first), whatever cell the lab runs. Now the cell is required.
 TEST_F(ShapeCell, ShapeWithoutTheCellIsRefused) {
-  ASSERT_NO_FATAL_FAILURE(plan_three());
   const std::string out = dir_ + "/any.v2";
   Result r = client({"--shape", hash_, "--out", out}, "no_cell");
   EXPECT_EQ(r.status, 3) << r.err;
@@ -125,7 +141,6 @@ TEST_F(ShapeCell, ShapeWithoutTheCellIsRefused) {
 }
 
 TEST_F(ShapeCell, CubitChoosesThatCubitsProgram) {
-  ASSERT_NO_FATAL_FAILURE(plan_three());
   const std::string out = dir_ + "/c25.v2";
   Result r = client({"--shape", hash_, "--cubit-mm", "25.4", "--out", out}, "c25");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -137,7 +152,6 @@ TEST_F(ShapeCell, CubitChoosesThatCubitsProgram) {
 // tell them apart, so the client refuses and names both settings hashes; a settings hash
 // takes exactly its plan.
 TEST_F(ShapeCell, AmbiguousCellIsRefusedNamingTheChoices) {
-  ASSERT_NO_FATAL_FAILURE(plan_three());
   const std::string a = settings_hash_of(cubit_30_), b = settings_hash_of(cubit_30_swapped_);
   ASSERT_EQ(a.size(), 64u);
   ASSERT_EQ(b.size(), 64u);
@@ -164,7 +178,6 @@ TEST_F(ShapeCell, AmbiguousCellIsRefusedNamingTheChoices) {
 }
 
 TEST_F(ShapeCell, CellNoPlanWasMadeForIsRefusedListingWhatThereIs) {
-  ASSERT_NO_FATAL_FAILURE(plan_three());
   Result r = client({"--shape", hash_, "--cubit-mm", "40", "--out", dir_ + "/c40.v2"}, "c40");
   EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_NE(r.err.find("no plan of shape " + hash_ + " for cubit 40 mm"), std::string::npos)
@@ -176,7 +189,6 @@ TEST_F(ShapeCell, CellNoPlanWasMadeForIsRefusedListingWhatThereIs) {
 
 // By plan or job the cell, when given, is checked against the plan itself.
 TEST_F(ShapeCell, PlanForAnotherCellIsRefusedByPlanAndByJob) {
-  ASSERT_NO_FATAL_FAILURE(plan_three());
   const std::string p25 = cubit_25_["plans"][0];
   Result by_plan = client({"--plan", p25, "--cubit-mm", "30", "--out", dir_ + "/p.v2"}, "plan");
   EXPECT_EQ(by_plan.status, 3) << by_plan.err;
