@@ -60,11 +60,13 @@ export async function axeSerious(env) {
 }
 
 // The page's width against the window's, and the first elements past the right edge (inside a
-// box that scrolls by itself, like the VAL II program, lines may be wider).
+// box that scrolls by itself, like the VAL II program, lines may be wider; what a closed
+// <details> holds is not shown, though Chromium lays it out: the header's token field).
 export async function sideOverflow(page) {
   return page.evaluate(() => ({
     scroll: document.documentElement.scrollWidth, inner: window.innerWidth,
     wide: [...document.querySelectorAll('body *')].filter((e) => !e.closest('pre') &&
+        !e.closest('details:not([open]) > :not(summary)') &&
         e.getBoundingClientRect().right > window.innerWidth + 1)
         .slice(0, 3).map((e) => `${e.tagName.toLowerCase()}.${e.className.baseVal ?? e.className}`)}));
 }
