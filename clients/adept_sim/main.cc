@@ -24,10 +24,10 @@
 #include "adept_sim/store.h"
 #include "link/module.h"
 #include "somaplan/core/errors.h"
+#include "somaplan/geometry/robot.h"
 #include "somaplan/input/io.h"
 #include "somaplan/input/library.h"
 #include "somaplan/plan/plan_json.h"
-#include "somaplan/geometry/robot.h"
 #include "somaplan/version.h"
 
 namespace {
@@ -75,7 +75,9 @@ void declare_options(CLI::App& app, Options& o) {
                  "listen on TCP port N (0: ephemeral); prints \"tcp-port: N\" on stdout")
       ->check(CLI::Range(0, 65535))
       ->group(endpoints);
-  app.add_option("--bind", o.bind, "address for --tcp-port")->capture_default_str()->group(endpoints);
+  app.add_option("--bind", o.bind, "address for --tcp-port")
+      ->capture_default_str()
+      ->group(endpoints);
   const char* cell = "Programs and the work cell EXECUTE replays them in";
   app.add_option("--load", o.load, "load the programs of a .V2 module before serving (repeatable)")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
@@ -92,8 +94,7 @@ void declare_options(CLI::App& app, Options& o) {
                  "taught locations and tables (docs/val2.md, \"The work cell\")")
       ->group(cell);
   const char* faults = "Faults (repeatable runs: --seed)";
-  app.add_option("--drop-rate", o.faults.drop_rate,
-                 "probability that a typed character is lost")
+  app.add_option("--drop-rate", o.faults.drop_rate, "probability that a typed character is lost")
       ->check(CLI::Range(0.0, 1.0))
       ->group(faults);
   app.add_option("--corrupt-rate", o.faults.corrupt_rate,
@@ -115,7 +116,8 @@ void declare_options(CLI::App& app, Options& o) {
          "--refuse",
          [&o](const std::vector<std::string>& commands) {
            for (std::string c : commands) {
-             for (char& ch : c) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+             for (char& ch : c)
+               ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
              o.refuse.insert(c);
            }
          },

@@ -37,7 +37,8 @@ void declare_options(CLI::App& app, RunCommandOptions& o) {
                  "taught locations and tables (docs/val2.md, \"The work cell\"; default layout)");
   app.add_option("--layout", o.layout_path,
                  "the parts' presentations, JSON (default: RULES.md's default layout)");
-  app.add_option("--gripper", o.gripper_path, "the gripper's geometry (docs/val2.md, \"The work cell\")");
+  app.add_option("--gripper", o.gripper_path,
+                 "the gripper's geometry (docs/val2.md, \"The work cell\")");
   app.add_option("--puzzle", o.puzzle_name, "the parts on the bench (a shipped puzzle)")
       ->capture_default_str();
   app.add_option("--main", o.main_name, "the program to run")->capture_default_str();
@@ -47,7 +48,8 @@ void declare_options(CLI::App& app, RunCommandOptions& o) {
   app.add_option("--seed", o.seed, "the displacements' seed")
       ->capture_default_str()
       ->check(CLI::Range(uint64_t{0}, uint64_t{1} << 40));
-  app.add_flag("--json", o.json, "print the result and the trace as JSON (docs/val2.md, \"The trace\")");
+  app.add_flag("--json", o.json,
+               "print the result and the trace as JSON (docs/val2.md, \"The trace\")");
   app.footer(
       "exit: 0 every run without fault (and the expected shape), 1 a fault or a difference, 2\n"
       "unreadable or bad usage");

@@ -86,7 +86,8 @@ void declare_options(CLI::App& app, Options& o) {
          "--flow", [&o](const std::string& v) { o.serial.flow = lk::parse_flow(v); },
          "with --device: none, xonxoff or rtscts")
       ->group(link);
-  app.add_option("--tcp", o.tcp, "HOST:PORT of a serial-to-network bridge (or adept-sim --tcp-port)")
+  app.add_option("--tcp", o.tcp,
+                 "HOST:PORT of a serial-to-network bridge (or adept-sim --tcp-port)")
       ->group(link);
   app.add_flag("--execute", o.execute,
                "EXECUTE the main program after loading and report what it prints");
@@ -111,8 +112,8 @@ void declare_options(CLI::App& app, Options& o) {
 
 // What no single option can check: the combinations.
 void check_options(const CLI::App& app, Options& o) {
-  const size_t sources = app.count("--job") + app.count("--plan") + app.count("--shape") +
-                         app.count("--file");
+  const size_t sources =
+      app.count("--job") + app.count("--plan") + app.count("--shape") + app.count("--file");
   if (sources != 1)
     throw somaplan::InputError("bad_usage", "",
                                "give exactly one of --job, --plan, --shape or --file");

@@ -46,8 +46,8 @@ inline void add_assembly_options(CLI::App& cmd, AssemblyOptions& o, bool with_la
 }
 
 inline AssemblyProblem load_assembly_problem(const AssemblyOptions& o) {
-  const std::vector<std::string> files = {o.problem.shape_file, o.problem.parts_file,
-                                          o.layout_file, o.robot_file};
+  const std::vector<std::string> files = {o.problem.shape_file, o.problem.parts_file, o.layout_file,
+                                          o.robot_file};
   if (std::count(files.begin(), files.end(), "-") > 1)
     throw InputError("usage", "", "only one file can be standard input ('-')");
   Problem problem = load_problem(o.problem);
@@ -55,9 +55,8 @@ inline AssemblyProblem load_assembly_problem(const AssemblyOptions& o) {
   out.target = std::move(problem.target);
   out.parts = std::move(problem.parts);
   if (!o.robot_file.empty()) out.robot = robot_from_json(parse_json_file(o.robot_file, "--robot"));
-  out.layout = o.layout_file.empty()
-                   ? default_layout(out.parts)
-                   : layout_from_json(parse_json_file(o.layout_file, "--layout"));
+  out.layout = o.layout_file.empty() ? default_layout(out.parts)
+                                     : layout_from_json(parse_json_file(o.layout_file, "--layout"));
   validate_layout(out.layout, out.parts);
   return out;
 }

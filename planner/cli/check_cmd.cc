@@ -89,7 +89,8 @@ int run_check(const CheckOptions& o) {
 somaplan::cli::Run somaplan::cli::check_command(CLI::App& cmd) {
   auto o = std::make_shared<CheckOptions>();
   cmd.footer(
-      "Replays the plan against RULES.md and prints OK (exit 0) or the first broken rule (exit 1).\n"
+      "Replays the plan against RULES.md and prints OK (exit 0) or the first broken rule (exit "
+      "1).\n"
       "PLAN.json may hold an array of plans (one verdict line each, exit 1 if any is refused).\n"
       "A malformed plan is an input error (exit 2).");
   cmd.add_option("PLAN.json", o->path, "the plan, or - for standard input")->required();

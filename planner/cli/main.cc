@@ -27,7 +27,8 @@ constexpr Command kCommands[] = {
     {"check", somaplan::cli::check_command, "replay a plan JSON against RULES.md"},
     {"figures", somaplan::cli::figures_command, "list the shipped shapes and part sets"},
     {"val2", somaplan::cli::val2_command, "translate a plan JSON into a VAL II program"},
-    {"advise", somaplan::cli::advise_command, "a layout of the parts that makes a figure buildable"},
+    {"advise", somaplan::cli::advise_command,
+     "a layout of the parts that makes a figure buildable"},
 };
 
 }  // namespace
@@ -44,6 +45,16 @@ int main(int argc, char** argv) {
   for (const Command& c : kCommands) {
     CLI::App* sub = app.add_subcommand(c.name, c.summary);
     commands.emplace_back(sub, c.declare(*sub));
+  }
+  // CLI11 would only say "A subcommand is required": name the word it did not know.
+  const auto known = [](const std::string& word) {
+    for (const Command& c : kCommands)
+      if (word == c.name) return true;
+    return false;
+  };
+  if (argc > 1 && argv[1][0] != '-' && !known(argv[1])) {
+    std::fprintf(stderr, "somaplan: unknown command '%s' (somaplan --help lists them)\n", argv[1]);
+    return 2;
   }
   try {
     app.parse(argc, argv);

@@ -1,7 +1,7 @@
 // somaplan plan: the best assembly plan for a shape, checked by check_plan before it is shown.
 #include <cstdio>
-#include <memory>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "assembly_args.h"

@@ -139,7 +139,8 @@ int run_solve(const SolveOptions& o) {
 Run solve_command(CLI::App& cmd) {
   auto o = std::make_shared<SolveOptions>();
   add_problem_options(cmd, o->problem);
-  CLI::Option* first = cmd.add_flag("--first", o->first, "print the first solution found (default)");
+  CLI::Option* first =
+      cmd.add_flag("--first", o->first, "print the first solution found (default)");
   CLI::Option* all = cmd.add_flag("--all", o->all, "print every fixed-position solution");
   first->excludes(all);
   cmd.add_flag("--count", o->count,

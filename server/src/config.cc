@@ -227,7 +227,8 @@ void declare(CommandLine& cl) {
   app.add_flag("--integrity-check", cl.integrity_check,
                "check the whole database (PRAGMA integrity_check), print the result and exit "
                "(0 sound, 5 damaged); safe while a daemon runs");
-  app.add_flag("--version", "print the version and exit");  // answered by main.cc
+  const std::string version_help = "print the version and exit";  // answered by main.cc
+  app.add_flag("--version", version_help);
   for (const Setting& s : settings()) {
     CLI::Option* o = app.add_option(std::string("--") + s.name, s.help);
     if (s.is_switch) o->expected(0, 1);
@@ -276,7 +277,7 @@ DaemonConfig load_config(int argc, const char* const* argv, const std::vector<st
     throw ConfigError(std::string(e.what()) + " (see --help)");
   }
   c.integrity_check = cl.integrity_check;
-  std::string config_file = !cl.config_file.empty()            ? cl.config_file
+  std::string config_file = !cl.config_file.empty()                ? cl.config_file
                             : environment.count("SOMAPLAN_CONFIG") ? environment["SOMAPLAN_CONFIG"]
                                                                    : "";
   if (!config_file.empty()) apply_file(c, config_file);

@@ -23,11 +23,13 @@ TEST(OptionsCli, ShapeFileFromStandardInput) {
 }
 
 TEST(OptionsCli, LayoutAndPlanFromStandardInput) {
-  const testing::Result advised = sh("$S advise --shape cube --json | $S plan --shape cube "
-                                     "--layout - --json | $S check -");
+  const testing::Result advised =
+      sh("$S advise --shape cube --json | $S plan --shape cube "
+         "--layout - --json | $S check -");
   ASSERT_EQ(advised.status, 0) << advised.err;
   EXPECT_EQ(advised.out, "OK\n");
-  const testing::Result two = sh("$S figures cube | $S solve --shape-file - --parts-file - </dev/null");
+  const testing::Result two =
+      sh("$S figures cube | $S solve --shape-file - --parts-file - </dev/null");
   EXPECT_EQ(two.status, 2);
   EXPECT_NE(two.err.find("standard input"), std::string::npos) << two.err;
 }
