@@ -65,6 +65,9 @@ std::string read_text(const std::string& path) {
 // Every option, declared once: CLI11 parses "--opt value" and "--opt=value" and writes the help.
 void declare_options(CLI::App& app, Options& o) {
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("adept-sim: ") + e.what() + " (see --help)\n";
+  });
   const char* endpoints = "Endpoints (at least one)";
   app.add_flag("--pty", o.pty, "open a pseudo-terminal; prints \"pty: /dev/pts/N\" on stdout")
       ->group(endpoints);

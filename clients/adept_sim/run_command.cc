@@ -30,6 +30,9 @@ struct RunCommandOptions {
 // Every option of `adept-sim run`, declared once (CLI11 writes the help).
 void declare_options(CLI::App& app, RunCommandOptions& o) {
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("adept-sim run: ") + e.what() + " (see --help)\n";
+  });
   app.add_option("MODULE.v2", o.module_path, "the module (- for standard input)")->required();
   app.add_option("--expect", o.expect_path,
                  "the built figure must equal this shape (layered text or JSON) up to translation");

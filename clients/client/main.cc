@@ -45,6 +45,9 @@ struct Options {
 // Every option, declared once: CLI11 parses "--opt value" and "--opt=value" and writes the help.
 void declare_options(CLI::App& app, Options& o) {
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("somaplan-client: ") + e.what() + " (see --help)\n";
+  });
   if (const char* s = std::getenv("SOMAPLAN_SERVER")) o.server = s;
   if (const char* t = std::getenv("SOMAPLAN_TOKEN")) o.token = t;
   auto source = [&app, &o](const char* name, cl::FetchBy by, const char* help) {

@@ -231,6 +231,7 @@ void declare(CommandLine& cl) {
   app.add_flag("--version", version_help);
   for (const Setting& s : settings()) {
     CLI::Option* o = app.add_option(std::string("--") + s.name, s.help);
+    o->type_name(s.is_switch ? "[BOOL]" : "V");
     if (s.is_switch) o->expected(0, 1);
     cl.options.emplace_back(&s, o);
   }
