@@ -30,6 +30,9 @@ struct RunCommandOptions {
 // Every option of `adept-sim run`, declared once (CLI11 writes the help).
 void declare_options(CLI::App& app, RunCommandOptions& o) {
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("adept-sim run: ") + e.what() + " (see --help)\n";
+  });
   app.add_option("MODULE.v2", o.module_path, "the module (- for standard input)")->required();
   app.add_option("--expect", o.expect_path,
                  "the built figure must equal this shape (layered text or JSON) up to translation");
@@ -37,7 +40,8 @@ void declare_options(CLI::App& app, RunCommandOptions& o) {
                  "taught locations and tables (docs/val2.md, \"The work cell\"; default layout)");
   app.add_option("--layout", o.layout_path,
                  "the parts' presentations, JSON (default: RULES.md's default layout)");
-  app.add_option("--gripper", o.gripper_path, "the gripper's geometry (docs/val2.md, \"The work cell\")");
+  app.add_option("--gripper", o.gripper_path,
+                 "the gripper's geometry (docs/val2.md, \"The work cell\")");
   app.add_option("--puzzle", o.puzzle_name, "the parts on the bench (a shipped puzzle)")
       ->capture_default_str();
   app.add_option("--main", o.main_name, "the program to run")->capture_default_str();
@@ -47,7 +51,8 @@ void declare_options(CLI::App& app, RunCommandOptions& o) {
   app.add_option("--seed", o.seed, "the displacements' seed")
       ->capture_default_str()
       ->check(CLI::Range(uint64_t{0}, uint64_t{1} << 40));
-  app.add_flag("--json", o.json, "print the result and the trace as JSON (docs/val2.md, \"The trace\")");
+  app.add_flag("--json", o.json,
+               "print the result and the trace as JSON (docs/val2.md, \"The trace\")");
   app.footer(
       "exit: 0 every run without fault (and the expected shape), 1 a fault or a difference, 2\n"
       "unreadable or bad usage");
