@@ -362,16 +362,18 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
     OrderStats os;
     Verdict v = verdict(m, robot.max_manipulations, robot.allow_last_push, &os);
     Pads pads = pad_offsets(m.touch_x, m.touch_y);
+    // Counted here and added to result under the lock below: the sink runs on several threads.
+    uint64_t padded_conflict = 0, unsettled_push = 0;
     if (options.padded_clearance && add_padded_conflicts(s, pads, robot.pad_cubits, &model) > 0) {
       const bool by_rules = v.with_push > kGraspable;
-      v = verdict(m, robot.max_manipulations, robot.allow_last_push, &result.order);
-      result.padded_conflict += by_rules && v.with_push <= kGraspable;
+      v = verdict(m, robot.max_manipulations, robot.allow_last_push, &os);
+      padded_conflict = by_rules && v.with_push <= kGraspable;
     }
     if (options.settled_push &&
         drop_unsettled_pushes(target, s, pads, robot.pad_cubits, &model) > 0) {
       const bool by_rules = v.with_push > kGraspable;
-      v = verdict(m, robot.max_manipulations, robot.allow_last_push, &result.order);
-      result.unsettled_push += by_rules && v.with_push <= kGraspable;
+      v = verdict(m, robot.max_manipulations, robot.allow_last_push, &os);
+      unsettled_push = by_rules && v.with_push <= kGraspable;
     }
     Failure f = classify(v, pads.cycle);
     bool bored_here = false;
@@ -425,6 +427,8 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
       result.order += os;
       result.plans_rejected += rejected;
       result.wrist_refused += refused;
+      result.padded_conflict += padded_conflict;
+      result.unsettled_push += unsettled_push;
       if (!rejection.empty()) result.last_rejection = rejection;
       ++result.failures[static_cast<int>(f)];
       result.ordering_seconds += (now_ns() - sink_start) * 1e-9;
