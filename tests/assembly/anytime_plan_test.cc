@@ -154,10 +154,21 @@ TEST(AnytimePlan, OnlyACompleteSearchIsComplete) {
 // before the ordering search, and the rest are the ones the direct search with the orientation
 // filter finds: the same counts by reason as the census minus the unreachable ones.
 TEST(AnytimePlan, UnreachableOrientationsAreRejectedBeforeOrdering) {
-  const PlanResult r = plan("cube", 1, 2);
-  EXPECT_GT(r.solutions_unreachable, 0u);
-  EXPECT_EQ(r.solutions_examined + r.solutions_unreachable, 11520u);
-  EXPECT_EQ(r.failures[static_cast<int>(Failure::none)], 4704u);
+  PartSet parts = soma_parts();
+  PlanOptions o;
+  o.boredom = false;
+  o.best_k = 1;
+  o.threads = 2;
+  // RULES.md alone (RULES.md 8's 4704), then the planner's default, stricter readings
+  // (docs/assembly-planner.md, "Stricter than RULES.md": 640 of them settle and keep their pads).
+  for (const bool rules_only : {true, false}) {
+    o.settled_push = o.padded_clearance = !rules_only;
+    const PlanResult r =
+        plan_assembly(figure("cube"), parts, default_layout(parts), RobotSettings{}, o, nullptr);
+    EXPECT_GT(r.solutions_unreachable, 0u);
+    EXPECT_EQ(r.solutions_examined + r.solutions_unreachable, 11520u);
+    EXPECT_EQ(r.failures[static_cast<int>(Failure::none)], rules_only ? 4704u : 640u);
+  }
 }
 
 }  // namespace

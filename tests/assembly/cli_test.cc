@@ -60,7 +60,9 @@ TEST(Cli, PlanWritesTheVal2ModuleOfTheCheckedPlan) {
   }
   r = run("plan --shape cube --val2");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(last_stderr().find("--val2 needs a file name"), std::string::npos) << last_stderr();
+  // CLI11's message names the option and what is missing (its file name).
+  EXPECT_NE(last_stderr().find("--val2: 1 required TEXT missing"), std::string::npos)
+      << last_stderr();
 }
 
 TEST(Cli, PlanTextNamesEveryPart) {

@@ -333,19 +333,21 @@ TEST(Load, TwinWaitsForItsRunningOriginalAndIsAnsweredFromIt) {
   TempDir dir;
   Daemon d(dir.file("data"), {"--workers", "2"});
   ASSERT_NE(d.port, 0) << read_file(d.log);
-  auto first = post_json(d.port, "/v1/jobs", bedlam_job(0, 400));
+  auto first = post_json(d.port, "/v1/jobs", bedlam_job(0, 3000));
   ASSERT_EQ(first.status, 202) << first.body;
   const std::string original = first.body_json()["id"];
   wait_running(d.port, original);
   // The same Bedlam cube moved along the table, same settings, while the original runs; a
   // worker is free, but planning it again would be wasted.
-  auto second = post_json(d.port, "/v1/jobs", bedlam_job(9, 400));
+  auto second = post_json(d.port, "/v1/jobs", bedlam_job(9, 3000));
   ASSERT_EQ(second.status, 202) << second.body;
   const std::string twin = second.body_json()["id"];
   EXPECT_EQ(http(d.port, "GET", "/v1/jobs/" + original).body_json()["state"], "running")
       << "the original finished too soon for this test to say anything";
   const json a = wait_for_job(d.port, original, 120);
   const json b = wait_for_job(d.port, twin, 120);
+  // 3000 solutions: in the solver's own order (issue 13) the first 400 may hold no plan, and
+  // only a succeeded original answers its twins.
   ASSERT_EQ(a["state"], "succeeded") << a.dump();
   EXPECT_EQ(b["state"], "succeeded") << b.dump();
   EXPECT_EQ(b["source_job"], original) << b.dump();

@@ -58,7 +58,8 @@ TEST(Workers, EachSlotSaysWhatItRunsOrThatItIsIdle) {
       EXPECT_EQ(slot["job"]["name"], "bedlam");
       EXPECT_EQ(slot["job"]["started_at"], job["timings"]["started_at"]);
       EXPECT_GE(slot["job"]["running_s"].get<double>(), 0.0);
-      EXPECT_NE(slot["job"]["stage"], "");
+      // A job just leased reads stage "" until its first stage starts (docs/api.md, "Stage").
+      EXPECT_TRUE(slot["job"]["stage"].is_string()) << slot.dump();
     } else {
       EXPECT_EQ(slot["state"], "idle");
       EXPECT_TRUE(slot["job"].is_null());
