@@ -19,7 +19,7 @@ targets=${*:-"shape_text json"}
 
 mkdir -p "$build/crashes"
 # The readers and what they use: nothing else of the planner is linked.
-sources="geometry/geometry geometry/parts input/io input/library input/library_data"
+sources="geometry/geometry geometry/parts geometry/separation input/io input/library input/library_data"
 flags="-std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
        -I$root/planner/include -I$root/planner/src"
 objs=""

@@ -20,7 +20,8 @@ if [ "$sanitizers" != 0 ]; then
     t1=$(date +%s)
     cmake --preset "$preset" "${launcher[@]}" >/dev/null
     cmake --build --preset "$preset" -j"$(nproc)"
-    ctest --preset "$preset" -j"$(nproc)"
+    # The quick suites only: the long counts and the slow searches ran above, unsanitized.
+    env -u SOMAPLAN_SLOW_TESTS ctest --preset "$preset" -j"$(nproc)"
     echo "test.sh: $preset in $(( $(date +%s) - t1 )) s"
   done
 fi

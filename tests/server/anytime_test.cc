@@ -17,11 +17,6 @@ using storage::JobRecord;
 using storage::PlanRecord;
 using storage::Store;
 
-bool slow_tests() {
-  const char* v = std::getenv("SOMAPLAN_SLOW_TESTS");
-  return v && *v && std::string(v) != "0";
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -173,9 +168,13 @@ TEST(Anytime, BestProvenIsFalseWhileRunningAndTrueWhenTheSearchEnds) {
 }
 
 // The whole Bedlam job with default options ends succeeded with its best plan proven, well
-// inside the default deadline (600 s). Minutes of CPU on a loaded machine: slow-labelled.
+// inside the default deadline (600 s). Minutes of wall time (370 s on a loaded 2-core machine),
+// and whether it ends inside the deadline depends on the machine: a timed test, so it runs only
+// by hand (SOMAPLAN_BEDLAM_JOB=1), not in CI; bench/assembly_bench.cc's BM_PlanSearch_Bedlam
+// measures the same search.
 TEST(Anytime, BedlamJobEndsSucceededWithItsBestProven) {
-  if (!slow_tests()) GTEST_SKIP() << "set SOMAPLAN_SLOW_TESTS=1 (minutes of CPU)";
+  if (std::getenv("SOMAPLAN_BEDLAM_JOB") == nullptr)
+    GTEST_SKIP() << "set SOMAPLAN_BEDLAM_JOB=1 (minutes of wall time)";
   TempDir dir;
   Daemon d(dir.file("data"), {"--workers", "1"});
   ASSERT_NE(d.port, 0);
