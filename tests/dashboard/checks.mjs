@@ -1,4 +1,4 @@
-// Checks the browser suites share (queue_test.mjs; dashboard_test.mjs has its own copies of the
+// Checks the browser suites share (queue_test.mjs, job_page_test.mjs; dashboard_test.mjs has its own copies of the
 // first ones): assertions, waiting, typing as a paste, axe-core, and the no-side-scroll check.
 import fs from 'node:fs';
 import path from 'node:path';

@@ -8,31 +8,14 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import {execFileSync} from 'node:child_process';
+import {assert, until} from './checks.mjs';
 import {decodePng, diffShare} from './png.mjs';
 import {planCost} from '../../clients/dashboard/src/job_progress.js';
 
 const SRC = path.resolve(path.dirname(new URL(import.meta.url).pathname), '../../clients/dashboard/src');
 
-function assert(cond, msg) {
-  if (!cond) throw new Error(`assertion failed: ${msg}`);
-}
 function equal(a, b, msg) {
   if (JSON.stringify(a) !== JSON.stringify(b)) throw new Error(`${msg}: expected ${JSON.stringify(b)}, got ${JSON.stringify(a)}`);
-}
-
-async function until(what, f, ms = 20000, every = 100) {
-  const t0 = Date.now();
-  let last;
-  while (Date.now() - t0 < ms) {
-    try {
-      last = await f();
-      if (last) return last;
-    } catch (e) {
-      last = e;
-    }
-    await new Promise((r) => setTimeout(r, every));
-  }
-  throw new Error(`timed out waiting for ${what} (last: ${last && last.message ? last.message : last})`);
 }
 
 async function waitState(daemon, id, states, ms = 60000) {
@@ -230,18 +213,18 @@ export const tests = [
       const slow = await submit(daemon, {figure: 'bedlam', name: 'bedlam, complete search', options: {boredom: false}});
       await waitState(daemon, slow, ['running'], 30000);
       await open(env, slow, '[data-testid=work-progress]');
+      // The page polls the API: each time, it must come to agree with a fresh read within a few
+      // seconds (a read just after work_fraction first appears may still find "unknown" shown).
       for (let k = 0; k < 3; k++) {
-        const api = (await daemon.api('GET', `/v1/jobs/${slow}`)).json;
-        const f = api.progress && api.progress.work_fraction;
-        const shown = await page.getAttribute('[data-testid=work-progress]', 'data-fraction');
-        const text = await page.textContent('[data-testid=work-text]');
-        if (typeof f === 'number') {
-          assert(shown !== 'unknown' && Math.abs(Number(shown) - f) < 0.2, `bar ${shown} near the API's ${f}`);
-          assert(/about \d+%/.test(text), `the text gives a share (${text})`);
-        } else {
-          equal(shown, 'unknown', 'no work_fraction: the bar says unknown');
-          assert(/unknown/.test(text), `the text says unknown (${text})`);
-        }
+        await until('the bar to follow the API\'s work_fraction', async () => {
+          const api = (await daemon.api('GET', `/v1/jobs/${slow}`)).json;
+          const f = api.progress && api.progress.work_fraction;
+          const shown = await page.getAttribute('[data-testid=work-progress]', 'data-fraction');
+          const text = await page.textContent('[data-testid=work-text]');
+          if (typeof f === 'number')
+            return shown !== 'unknown' && Math.abs(Number(shown) - f) < 0.2 && /about \d+%/.test(text);
+          return shown === 'unknown' && /unknown/.test(text);
+        }, 10000, 250);
         await page.waitForTimeout(700);
       }
       await axeClean(env, 'the running job page');
