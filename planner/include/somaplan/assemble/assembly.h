@@ -105,7 +105,9 @@ struct PlanControl {
   std::atomic<uint64_t> solutions_examined{0};
   std::atomic<uint64_t> plans_found{0};  // plans kept so far (at most best_k)
   std::atomic<uint64_t> bored{0};
-  std::atomic<int> stage{kStageSolving};  // a PlanStage
+  // A PlanStage. It starts at the first stage plan_assembly enters, so a watcher that reads it
+  // before the planner starts (the engine's monitor, a test) never sees the stages go back.
+  std::atomic<int> stage{kStageRegrasping};
   // An estimate of the fraction of the search done, 0..1, from the solver's split of its tree
   // (tasks finished of tasks made; tasks are unequal, so a progress bar, not a forecast); 1
   // once the search is complete; negative while nothing is known (before the split is made).
