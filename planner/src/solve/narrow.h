@@ -26,6 +26,25 @@ uint32_t narrow_avx2(const uint64_t* masks, const uint32_t* ids, uint32_t begin,
 uint32_t covering_avx2(const uint64_t* masks, uint32_t begin, uint32_t end, int bit, uint32_t* out,
                        uint32_t n);
 
+// A whole live list narrowed in one call (narrow() in solver.cc, for one-word boards): kind k
+// is entries [begin[k], begin[k+1]) of masks and ids, ascending ids within a kind; a kind with
+// remaining[k] == 0 is skipped, and entries with ids below floor[k] are not read. The entries
+// that miss `occupied` are copied to out and out_ids, out_begin[k] is set to kind k's first,
+// and their union is ORed into *cover. Returns kinds when every kind kept at least remaining[k]
+// entries; otherwise the first kind that did not (a dead part), and the narrowing stops there
+// (later kinds unread, out_begin from that kind on unset). *tried is increased by the entries
+// read. Reads and writes as narrow_avx2 does (up to three entries past either end).
+int narrow_kinds_avx2(const uint64_t* masks, const uint32_t* ids, const uint32_t* begin,
+                      const uint32_t* floor, const int* remaining, int kinds, uint64_t occupied,
+                      uint64_t* out, uint32_t* out_ids, uint32_t* out_begin, uint64_t* cover,
+                      uint64_t* tried);
+
+// The indices i in [0, n) whose masks[i] has `bit` set, appended to out[0...] in increasing
+// order; returns how many. For the few children of a node in a long list: a branch per group
+// of four that is rarely taken, rather than a compacting store per group. Reads up to three
+// masks past n (ignored); writes only the indices it returns.
+uint32_t covering_sparse_avx2(const uint64_t* masks, uint32_t n, int bit, uint32_t* out);
+
 // Cover counts are exact below kCountCap: the branching rule compares them, and above a dozen
 // or so options the choice matters little (ties go to the static order).
 constexpr int kCountSlices = 4;

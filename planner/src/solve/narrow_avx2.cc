@@ -5,6 +5,7 @@
 #include <immintrin.h>
 #endif
 
+#include <algorithm>
 #include <array>
 #include <bit>
 
@@ -80,6 +81,67 @@ __attribute__((target("avx2,popcnt"))) uint32_t narrow_avx2(const uint64_t* mask
   return n;
 }
 
+__attribute__((target("avx2,popcnt"))) int narrow_kinds_avx2(
+    const uint64_t* masks, const uint32_t* ids, const uint32_t* begin, const uint32_t* floor,
+    const int* remaining, int kinds, uint64_t occupied, uint64_t* out, uint32_t* out_ids,
+    uint32_t* out_begin, uint64_t* cover, uint64_t* tried) {
+  const CompressTables& t = tables();
+  const __m256i occ = _mm256_set1_epi64x(static_cast<long long>(occupied));
+  const __m256i zero = _mm256_setzero_si256();
+  __m256i cov = zero;
+  uint32_t n = 0;
+  uint64_t read = 0;
+  int k = 0;
+  for (; k < kinds; ++k) {
+    out_begin[k] = n;
+    if (remaining[k] == 0) continue;
+    uint32_t i = begin[k];
+    const uint32_t e = begin[k + 1];
+    if (floor[k] != 0) {
+      i = static_cast<uint32_t>(std::lower_bound(ids + i, ids + e, floor[k]) - ids);
+    }
+    read += e - i;
+    for (; i < e; i += 4) {
+      const __m256i m = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(masks + i));
+      __m256i fits = _mm256_cmpeq_epi64(_mm256_and_si256(m, occ), zero);
+      if (e - i < 4) fits = _mm256_and_si256(fits, first_lanes(e - i));
+      const int fit = _mm256_movemask_pd(_mm256_castsi256_pd(fits));
+      cov = _mm256_or_si256(cov, _mm256_and_si256(m, fits));
+      const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(t.masks[fit].data()));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + n),
+                          _mm256_permutevar8x32_epi32(m, perm));
+      const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(ids + i));
+      const __m128i shuffle = _mm_load_si128(reinterpret_cast<const __m128i*>(t.ids[fit].data()));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out_ids + n), _mm_shuffle_epi8(id, shuffle));
+      n += static_cast<uint32_t>(std::popcount(static_cast<unsigned>(fit)));
+    }
+    if (n - out_begin[k] < static_cast<uint32_t>(remaining[k])) break;
+  }
+  if (k == kinds) out_begin[kinds] = n;
+  *tried += read;
+  const __m128i c2 = _mm_or_si128(_mm256_castsi256_si128(cov), _mm256_extracti128_si256(cov, 1));
+  *cover |= static_cast<uint64_t>(_mm_cvtsi128_si64(c2)) |
+            static_cast<uint64_t>(_mm_extract_epi64(c2, 1));
+  return k;
+}
+
+__attribute__((target("avx2,popcnt"))) uint32_t covering_sparse_avx2(const uint64_t* masks,
+                                                                     uint32_t n, int bit,
+                                                                     uint32_t* out) {
+  const __m256i probe = _mm256_set1_epi64x(static_cast<long long>(uint64_t{1} << bit));
+  uint32_t found = 0;
+  for (uint32_t i = 0; i < n; i += 4) {
+    const __m256i m = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(masks + i));
+    if (_mm256_testz_si256(m, probe)) continue;  // the usual case: no child in this group
+    const int hit = _mm256_movemask_pd(
+        _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(m, probe), probe)));
+    for (int lane = 0; lane < 4; ++lane) {
+      if ((hit >> lane & 1) && i + lane < n) out[found++] = i + static_cast<uint32_t>(lane);
+    }
+  }
+  return found;
+}
+
 __attribute__((target("avx2,popcnt"))) uint32_t covering_avx2(const uint64_t* masks, uint32_t begin,
                                                               uint32_t end, int bit, uint32_t* out,
                                                               uint32_t n) {
@@ -151,6 +213,16 @@ void count_cover_avx2(const uint64_t*, uint32_t, uint64_t out[kCountSlices + 1])
 
 uint32_t covering_avx2(const uint64_t*, uint32_t, uint32_t, int, uint32_t*, uint32_t n) {
   return n;  // never called: avx2_available() is false
+}
+
+int narrow_kinds_avx2(const uint64_t*, const uint32_t*, const uint32_t*, const uint32_t*,
+                      const int*, int kinds, uint64_t, uint64_t*, uint32_t*, uint32_t*, uint64_t*,
+                      uint64_t*) {
+  return kinds;  // never called: avx2_available() is false
+}
+
+uint32_t covering_sparse_avx2(const uint64_t*, uint32_t, int, uint32_t*) {
+  return 0;  // never called: avx2_available() is false
 }
 
 #endif

@@ -509,6 +509,9 @@ class Search {
     }
     uint32_t n = 0;
     Mask cover;
+    if constexpr (W == 1) {
+      if (simd_) return narrow_one_call(w, from, to, occupied);
+    }
     for (int k = 0; k < kinds; ++k) {
       to.begin[k] = n;
       const int left = w.remaining[k];
@@ -548,6 +551,26 @@ class Search {
     }
     to.begin[kinds] = n;
     // Dead cubicle: an empty one no live placement covers.
+    if (full_.and_not(occupied).and_not(cover).any()) {
+      ++w.dead_cells;
+      return false;
+    }
+    return true;
+  }
+
+  // narrow() for one-word boards with AVX2: the same lists and counts, in one call.
+  bool narrow_one_call(Worker& w, const Level& from, Level& to, const Mask& occupied) {
+    const int kinds = static_cast<int>(ex_.kinds.size());
+    Mask cover;
+    const int dead = detail::narrow_kinds_avx2(
+        reinterpret_cast<const uint64_t*>(from.masks.data()), from.ids.data(), from.begin.data(),
+        w.floor.data(), w.remaining.data(), kinds, occupied.w[0],
+        reinterpret_cast<uint64_t*>(to.masks.data()), to.ids.data(), to.begin.data(), &cover.w[0],
+        &w.tried);
+    if (dead < kinds) {
+      ++w.dead_parts;
+      return false;
+    }
     if (full_.and_not(occupied).and_not(cover).any()) {
       ++w.dead_cells;
       return false;
@@ -685,12 +708,22 @@ class Search {
     // The children: the live placements covering the cubicle (collected without branches:
     // which ones do is not predictable), or all of the kind's.
     uint32_t* const children = here.children.data();
+    // With AVX2, the children of every kind are collected in one pass over the whole list (a
+    // cubicle's few live placements among a long list: groups without one cost a test), then
+    // taken kind by kind in the same order.
+    const bool sparse = c.cell >= 0 && W == 1 && simd_;
+    const uint32_t all_children =
+        sparse ? detail::covering_sparse_avx2(reinterpret_cast<const uint64_t*>(here.masks.data()),
+                                              here.size(), c.cell, children)
+               : 0;
+    uint32_t taken = 0;  // sparse: children of the kinds before k
     for (int k = k_begin; k < k_end; ++k) {
       const uint32_t begin = here.begin[k], end = here.begin[k + 1];
-      uint32_t n = 0;
-      if (c.cell >= 0 && W == 1 && simd_) {
-        n = detail::covering_avx2(reinterpret_cast<const uint64_t*>(here.masks.data()), begin, end,
-                                  c.cell, children, 0);
+      uint32_t first = 0, n = 0;
+      if (sparse) {
+        first = taken;
+        while (taken < all_children && children[taken] < end) ++taken;
+        n = taken;
       } else if (c.cell >= 0) {
         const int word = c.cell >> 6, bit = c.cell & 63;
         for (uint32_t i = begin; i < end; ++i) {
@@ -700,7 +733,7 @@ class Search {
       } else {
         for (uint32_t i = begin; i < end; ++i) children[n++] = i;
       }
-      for (uint32_t j = 0; j < n; ++j) {
+      for (uint32_t j = first; j < n; ++j) {
         const uint32_t i = children[j];
         const Mask next_occupied = occupied | here.masks[i];
         const uint32_t id = here.ids[i];
