@@ -1,6 +1,5 @@
-// Narrowing a one-word live list with AVX2 (the live search's inner loop, solver.cc): the
-// placements of masks[begin, end) that miss `occupied` are copied, mask and id, to out[n...],
-// and their union is ORed into *cover. Returns the new n.
+// The live search's inner loops for one-word boards with AVX2 (solver.cc): narrowing a live
+// list, collecting a node's children, counting the live placements over each cubicle.
 //
 // Private to the solver. Built with __attribute__((target("avx2"))) so the binary runs on any
 // x86-64; call it only when avx2_available(). Elsewhere (other CPUs, other architectures) the
@@ -14,18 +13,6 @@ namespace somaplan::detail {
 // True when this build has the AVX2 path and the CPU it runs on supports it.
 bool avx2_available();
 
-// Works in groups of four: it reads up to three entries past end (masks and ids need that much
-// room; they are ignored) and may write up to three entries past the returned n (out and
-// out_ids need room for end + 3 entries).
-uint32_t narrow_avx2(const uint64_t* masks, const uint32_t* ids, uint32_t begin, uint32_t end,
-                     uint64_t occupied, uint64_t* out, uint32_t* out_ids, uint32_t n,
-                     uint64_t* cover);
-
-// The indices i in [begin, end) whose masks[i] has `bit` set, appended to out[n...]; returns
-// the new n. Reads and writes as narrow_avx2 does (up to three entries past either end).
-uint32_t covering_avx2(const uint64_t* masks, uint32_t begin, uint32_t end, int bit, uint32_t* out,
-                       uint32_t n);
-
 // A whole live list narrowed in one call (narrow() in solver.cc, for one-word boards): kind k
 // is entries [begin[k], begin[k+1]) of masks and ids, ascending ids within a kind; a kind with
 // remaining[k] == 0 is skipped, and entries with ids below floor[k] are not read. The entries
@@ -33,7 +20,9 @@ uint32_t covering_avx2(const uint64_t* masks, uint32_t begin, uint32_t end, int 
 // and their union is ORed into *cover. Returns kinds when every kind kept at least remaining[k]
 // entries; otherwise the first kind that did not (a dead part), and the narrowing stops there
 // (later kinds unread, out_begin from that kind on unset). *tried is increased by the entries
-// read. Reads and writes as narrow_avx2 does (up to three entries past either end).
+// read. It works in groups of four: it reads up to three entries past a kind's end (masks and
+// ids need that much room; they are ignored) and may write up to three entries past the last
+// one kept (out and out_ids need room for begin[kinds] + 3 entries).
 int narrow_kinds_avx2(const uint64_t* masks, const uint32_t* ids, const uint32_t* begin,
                       const uint32_t* floor, const int* remaining, int kinds, uint64_t occupied,
                       uint64_t* out, uint32_t* out_ids, uint32_t* out_begin, uint64_t* cover,
@@ -52,7 +41,7 @@ constexpr int kCountCap = 1 << kCountSlices;
 
 // The number of masks[0, n) covering each bit, in bit slices: count = sum of 2^s out[s], or
 // kCountCap and more where out[kCountSlices] (sat) is set (then the slices are meaningless).
-// Reads up to three masks past n (ignored), as narrow_avx2 does.
+// Reads up to three masks past n (ignored), as narrow_kinds_avx2 does.
 void count_cover_avx2(const uint64_t* masks, uint32_t n, uint64_t out[kCountSlices + 1]);
 
 // Adds two bit-sliced counts as count_cover_avx2 writes them (saturating at kCountCap).

@@ -53,34 +53,6 @@ static inline __attribute__((target("avx2"))) __m256i first_lanes(uint32_t valid
                             _mm256_setr_epi64x(0, 1, 2, 3));
 }
 
-__attribute__((target("avx2,popcnt"))) uint32_t narrow_avx2(const uint64_t* masks,
-                                                            const uint32_t* ids, uint32_t begin,
-                                                            uint32_t end, uint64_t occupied,
-                                                            uint64_t* out, uint32_t* out_ids,
-                                                            uint32_t n, uint64_t* cover) {
-  const CompressTables& t = tables();
-  const __m256i occ = _mm256_set1_epi64x(static_cast<long long>(occupied));
-  const __m256i zero = _mm256_setzero_si256();
-  __m256i cov = zero;
-  for (uint32_t i = begin; i < end; i += 4) {
-    const __m256i m = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(masks + i));
-    __m256i fits = _mm256_cmpeq_epi64(_mm256_and_si256(m, occ), zero);
-    if (end - i < 4) fits = _mm256_and_si256(fits, first_lanes(end - i));
-    const int fit = _mm256_movemask_pd(_mm256_castsi256_pd(fits));
-    cov = _mm256_or_si256(cov, _mm256_and_si256(m, fits));
-    const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(t.masks[fit].data()));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + n), _mm256_permutevar8x32_epi32(m, perm));
-    const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(ids + i));
-    const __m128i shuffle = _mm_load_si128(reinterpret_cast<const __m128i*>(t.ids[fit].data()));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out_ids + n), _mm_shuffle_epi8(id, shuffle));
-    n += static_cast<uint32_t>(std::popcount(static_cast<unsigned>(fit)));
-  }
-  const __m128i c2 = _mm_or_si128(_mm256_castsi256_si128(cov), _mm256_extracti128_si256(cov, 1));
-  *cover |= static_cast<uint64_t>(_mm_cvtsi128_si64(c2)) |
-            static_cast<uint64_t>(_mm_extract_epi64(c2, 1));
-  return n;
-}
-
 __attribute__((target("avx2,popcnt"))) int narrow_kinds_avx2(
     const uint64_t* masks, const uint32_t* ids, const uint32_t* begin, const uint32_t* floor,
     const int* remaining, int kinds, uint64_t occupied, uint64_t* out, uint32_t* out_ids,
@@ -142,30 +114,6 @@ __attribute__((target("avx2,popcnt"))) uint32_t covering_sparse_avx2(const uint6
   return found;
 }
 
-__attribute__((target("avx2,popcnt"))) uint32_t covering_avx2(const uint64_t* masks, uint32_t begin,
-                                                              uint32_t end, int bit, uint32_t* out,
-                                                              uint32_t n) {
-  const CompressTables& t = tables();
-  const __m256i probe = _mm256_set1_epi64x(static_cast<long long>(uint64_t{1} << bit));
-  const __m256i zero = _mm256_setzero_si256();
-  __m128i index =
-      _mm_add_epi32(_mm_set1_epi32(static_cast<int>(begin)), _mm_setr_epi32(0, 1, 2, 3));
-  const __m128i four = _mm_set1_epi32(4);
-  for (uint32_t i = begin; i < end; i += 4) {
-    const __m256i m = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(masks + i));
-    __m256i misses = _mm256_cmpeq_epi64(_mm256_and_si256(m, probe), zero);
-    if (end - i < 4)
-      misses =
-          _mm256_or_si256(misses, _mm256_xor_si256(first_lanes(end - i), _mm256_set1_epi64x(-1)));
-    const int hit = ~_mm256_movemask_pd(_mm256_castsi256_pd(misses)) & 15;
-    const __m128i shuffle = _mm_load_si128(reinterpret_cast<const __m128i*>(t.ids[hit].data()));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + n), _mm_shuffle_epi8(index, shuffle));
-    n += static_cast<uint32_t>(std::popcount(static_cast<unsigned>(hit)));
-    index = _mm_add_epi32(index, four);
-  }
-  return n;
-}
-
 __attribute__((target("avx2,popcnt"))) void count_cover_avx2(const uint64_t* masks, uint32_t n,
                                                              uint64_t out[kCountSlices + 1]) {
   // Four independent counters, one per lane, added together at the end.
@@ -202,17 +150,8 @@ bool avx2_available() {
   return false;
 }
 
-uint32_t narrow_avx2(const uint64_t*, const uint32_t*, uint32_t, uint32_t, uint64_t, uint64_t*,
-                     uint32_t*, uint32_t n, uint64_t*) {
-  return n;  // never called: avx2_available() is false
-}
-
 void count_cover_avx2(const uint64_t*, uint32_t, uint64_t out[kCountSlices + 1]) {
   for (int s = 0; s <= kCountSlices; ++s) out[s] = 0;  // never called: avx2_available() is false
-}
-
-uint32_t covering_avx2(const uint64_t*, uint32_t, uint32_t, int, uint32_t*, uint32_t n) {
-  return n;  // never called: avx2_available() is false
 }
 
 int narrow_kinds_avx2(const uint64_t*, const uint32_t*, const uint32_t*, const uint32_t*,

@@ -510,6 +510,7 @@ class Search {
     uint32_t n = 0;
     Mask cover;
     if constexpr (W == 1) {
+      static_assert(sizeof(Mask) == sizeof(uint64_t));
       if (simd_) return narrow_one_call(w, from, to, occupied);
     }
     for (int k = 0; k < kinds; ++k) {
@@ -526,15 +527,6 @@ class Search {
       w.tried += end - i;
       Mask* out = to.masks.data();
       uint32_t* out_ids = to.ids.data();
-      if constexpr (W == 1) {
-        if (simd_) {
-          static_assert(sizeof(Mask) == sizeof(uint64_t));
-          n = detail::narrow_avx2(reinterpret_cast<const uint64_t*>(from.masks.data()),
-                                  from.ids.data(), i, end, occupied.w[0],
-                                  reinterpret_cast<uint64_t*>(out), out_ids, n, &cover.w[0]);
-          i = end;
-        }
-      }
       for (; i < end; ++i) {
         const Mask& m = from.masks[i];
         const bool fits = !m.intersects(occupied);
