@@ -53,6 +53,23 @@ static inline __attribute__((target("avx2"))) __m256i first_lanes(uint32_t valid
                             _mm256_setr_epi64x(0, 1, 2, 3));
 }
 
+// One group of four entries of narrow_kinds_avx2 (lanes outside `valid` count as misses).
+static inline __attribute__((target("avx2,popcnt"), always_inline)) uint32_t narrow_group(
+    const uint64_t* masks, const uint32_t* ids, uint32_t i, __m256i occ, __m256i valid,
+    const CompressTables& t, uint64_t* out, uint32_t* out_ids, uint32_t n, __m256i& cov) {
+  const __m256i m = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(masks + i));
+  const __m256i fits =
+      _mm256_and_si256(_mm256_cmpeq_epi64(_mm256_and_si256(m, occ), _mm256_setzero_si256()), valid);
+  const int fit = _mm256_movemask_pd(_mm256_castsi256_pd(fits));
+  cov = _mm256_or_si256(cov, _mm256_and_si256(m, fits));
+  const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(t.masks[fit].data()));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + n), _mm256_permutevar8x32_epi32(m, perm));
+  const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(ids + i));
+  const __m128i shuffle = _mm_load_si128(reinterpret_cast<const __m128i*>(t.ids[fit].data()));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(out_ids + n), _mm_shuffle_epi8(id, shuffle));
+  return n + static_cast<uint32_t>(std::popcount(static_cast<unsigned>(fit)));
+}
+
 __attribute__((target("avx2,popcnt"))) int narrow_kinds_avx2(
     const uint64_t* masks, const uint32_t* ids, const uint32_t* begin, const uint32_t* floor,
     const int* remaining, int kinds, uint64_t occupied, uint64_t* out, uint32_t* out_ids,
@@ -73,20 +90,11 @@ __attribute__((target("avx2,popcnt"))) int narrow_kinds_avx2(
       i = static_cast<uint32_t>(std::lower_bound(ids + i, ids + e, floor[k]) - ids);
     }
     read += e - i;
-    for (; i < e; i += 4) {
-      const __m256i m = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(masks + i));
-      __m256i fits = _mm256_cmpeq_epi64(_mm256_and_si256(m, occ), zero);
-      if (e - i < 4) fits = _mm256_and_si256(fits, first_lanes(e - i));
-      const int fit = _mm256_movemask_pd(_mm256_castsi256_pd(fits));
-      cov = _mm256_or_si256(cov, _mm256_and_si256(m, fits));
-      const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(t.masks[fit].data()));
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + n),
-                          _mm256_permutevar8x32_epi32(m, perm));
-      const __m128i id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(ids + i));
-      const __m128i shuffle = _mm_load_si128(reinterpret_cast<const __m128i*>(t.ids[fit].data()));
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(out_ids + n), _mm_shuffle_epi8(id, shuffle));
-      n += static_cast<uint32_t>(std::popcount(static_cast<unsigned>(fit)));
+    // Whole groups, then the masked last one: no test for the tail in the loop.
+    for (const uint32_t whole = i + ((e - i) & ~3u); i < whole; i += 4) {
+      n = narrow_group(masks, ids, i, occ, _mm256_set1_epi64x(-1), t, out, out_ids, n, cov);
     }
+    if (i < e) n = narrow_group(masks, ids, i, occ, first_lanes(e - i), t, out, out_ids, n, cov);
     if (n - out_begin[k] < static_cast<uint32_t>(remaining[k])) break;
   }
   if (k == kinds) out_begin[kinds] = n;
