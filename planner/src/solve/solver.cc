@@ -76,6 +76,7 @@ class Search {
     const int kinds = static_cast<int>(ex.kinds.size());
     for (int b = 0; b < ex.n; ++b) full_.set(b);
     masks_.reserve(ex.placements.size());
+    for (const auto& p : ex.placements) kind_of_.push_back(p.kind);
     for (const auto& p : ex.placements) {
       Mask m;
       for (int b : p.bits) m.set(b);
@@ -700,23 +701,37 @@ class Search {
     // The children: the live placements covering the cubicle (collected without branches:
     // which ones do is not predictable), or all of the kind's.
     uint32_t* const children = here.children.data();
+    // One child: placement here[i], of kind k. Returns false when the search stops.
+    auto child = [&](int k, uint32_t i) {
+      const Mask next_occupied = occupied | here.masks[i];
+      const uint32_t id = here.ids[i];
+      const uint32_t saved_floor = w.floor[k];
+      --w.remaining[k];
+      if (c.kind >= 0) w.floor[k] = id + 1;
+      if (!sealed_pocket(w, id, next_occupied) && narrow(w, here, next, next_occupied) &&
+          (!options_.check_walled_off_regions || regions_fillable(w, next_occupied))) {
+        f(id, next_occupied);
+      }
+      w.floor[k] = saved_floor;
+      ++w.remaining[k];
+      return !stop_.load(std::memory_order_relaxed);
+    };
     // With AVX2, the children of every kind are collected in one pass over the whole list (a
-    // cubicle's few live placements among a long list: groups without one cost a test), then
-    // taken kind by kind in the same order.
-    const bool sparse = c.cell >= 0 && W == 1 && simd_;
-    const uint32_t all_children =
-        sparse ? detail::covering_sparse_avx2(reinterpret_cast<const uint64_t*>(here.masks.data()),
-                                              here.size(), c.cell, children)
-               : 0;
-    uint32_t taken = 0;  // sparse: children of the kinds before k
+    // cubicle's few live placements among a long list: groups without one cost a test) and
+    // taken in list order, which is kind by kind as below.
+    if (c.cell >= 0 && W == 1 && simd_) {
+      const uint32_t n = detail::covering_sparse_avx2(
+          reinterpret_cast<const uint64_t*>(here.masks.data()), here.size(), c.cell, children);
+      for (uint32_t j = 0; j < n; ++j) {
+        const uint32_t i = children[j];
+        if (!child(kind_of_[here.ids[i]], i)) return;
+      }
+      return;
+    }
     for (int k = k_begin; k < k_end; ++k) {
       const uint32_t begin = here.begin[k], end = here.begin[k + 1];
-      uint32_t first = 0, n = 0;
-      if (sparse) {
-        first = taken;
-        while (taken < all_children && children[taken] < end) ++taken;
-        n = taken;
-      } else if (c.cell >= 0) {
+      uint32_t n = 0;
+      if (c.cell >= 0) {
         const int word = c.cell >> 6, bit = c.cell & 63;
         for (uint32_t i = begin; i < end; ++i) {
           children[n] = i;
@@ -725,20 +740,8 @@ class Search {
       } else {
         for (uint32_t i = begin; i < end; ++i) children[n++] = i;
       }
-      for (uint32_t j = first; j < n; ++j) {
-        const uint32_t i = children[j];
-        const Mask next_occupied = occupied | here.masks[i];
-        const uint32_t id = here.ids[i];
-        const uint32_t saved_floor = w.floor[k];
-        --w.remaining[k];
-        if (c.kind >= 0) w.floor[k] = id + 1;
-        if (!sealed_pocket(w, id, next_occupied) && narrow(w, here, next, next_occupied) &&
-            (!options_.check_walled_off_regions || regions_fillable(w, next_occupied))) {
-          f(id, next_occupied);
-        }
-        w.floor[k] = saved_floor;
-        ++w.remaining[k];
-        if (stop_.load(std::memory_order_relaxed)) return;
+      for (uint32_t j = 0; j < n; ++j) {
+        if (!child(k, children[j])) return;
       }
     }
   }
@@ -988,6 +991,7 @@ class Search {
 
   Mask full_;
   std::vector<Mask> masks_;       // per placement
+  std::vector<int> kind_of_;      // per placement
   std::vector<uint32_t> anchor_;  // see constructor
   std::vector<Mask> neighbours_;  // per cubicle
   std::atomic<bool> stop_{false};
