@@ -37,40 +37,86 @@ json time_or_null(double t) {
 // whether the layout is the default one.
 // A stored request the worker cannot read (the job then ends failed, bad_stored_request) has
 // no brief: null, never an error in the job's view.
+// A member of a JSON object, or `missing` when it is absent (or o is not an object): by
+// reference, since a stored request's parts and layout are the bulk of a job's view and
+// copying them (json::value) cost more than the rest of the view.
+const json& member_or(const json& o, const char* key, const json& missing) {
+  if (!o.is_object()) return missing;
+  const auto it = o.find(key);
+  return it == o.end() ? missing : *it;
+}
+
+// Each library puzzle's parts as stored in a request (parts_to_json) and its default layout
+// (layout_to_json, sorted by part): what every view of a job with a library part set compares
+// against, made once.
+struct PuzzleForms {
+  std::string name;
+  json parts;
+  json default_layout;  // null: the puzzle has no default layout
+};
+
+const std::vector<PuzzleForms>& puzzle_forms() {
+  static const std::vector<PuzzleForms> forms = [] {
+    std::vector<PuzzleForms> out;
+    for (const Puzzle& p : puzzles()) {
+      PuzzleForms f{p.name, parts_to_json(p.parts), nullptr};
+      try {
+        Layout d = default_layout(p.parts);
+        std::sort(d.begin(), d.end(),
+                  [](const Presentation& a, const Presentation& b) { return a.part < b.part; });
+        f.default_layout = layout_to_json(d);
+      } catch (const std::exception&) {
+      }
+      out.push_back(std::move(f));
+    }
+    return out;
+  }();
+  return forms;
+}
+
 json request_brief(const std::string& request_json, bool detail) {
   const json req = json::parse(request_json, nullptr, false);
   if (!req.is_object()) return nullptr;
   try {
-    const json& shape = req.value("shape", json::object());
-    const json& cells = shape.value("cells", json::array());
+    static const json kObject = json::object(), kArray = json::array();
+    const json& shape = member_or(req, "shape", kObject);
+    const json& cells = member_or(shape, "cells", kArray);
+    const json& parts = member_or(req, "parts", kArray);
+    const json& req_layout = member_or(req, "layout", kArray);
+    const json& robot = member_or(req, "robot", kObject);
     json target = {{"name", shape.value("name", "")}, {"cubies", cells.size()}};
     if (detail) target["cells"] = cells;
     json names = json::array();
-    for (const auto& p : req.value("parts", json::array())) names.push_back(p.value("name", ""));
-    const std::string puzzle = puzzle_of_parts(req.value("parts", json::array()));
+    for (const auto& p : parts) names.push_back(p.value("name", ""));
+    const PuzzleForms* library = nullptr;  // the library puzzle these parts are, if any
+    for (const PuzzleForms& f : puzzle_forms())
+      if (!library && f.parts == parts) library = &f;
     json locations = json::array();
-    for (const auto& p : req.value("layout", json::array()))
-      locations.push_back(p.value("location", ""));
+    for (const auto& p : req_layout) locations.push_back(p.value("location", ""));
     json layout = {{"locations", locations}};
     if (detail) {
-      try {
-        Layout d = default_layout(parse_parts_json(req.at("parts").dump()));
-        std::sort(d.begin(), d.end(),
-                  [](const Presentation& a, const Presentation& b) { return a.part < b.part; });
-        layout["default"] = layout_to_json(d) == req.value("layout", json::array());
-      } catch (const std::exception&) {
-        layout["default"] = false;  // a part set without a default layout
+      if (library) {
+        layout["default"] = library->default_layout == req_layout;
+      } else {
+        try {
+          Layout d = default_layout(parse_parts_json(req.at("parts").dump()));
+          std::sort(d.begin(), d.end(),
+                    [](const Presentation& a, const Presentation& b) { return a.part < b.part; });
+          layout["default"] = layout_to_json(d) == req_layout;
+        } catch (const std::exception&) {
+          layout["default"] = false;  // a part set without a default layout
+        }
       }
     }
     return {{"target", target},
             {"parts",
              {{"count", names.size()},
               {"names", names},
-              {"puzzle", puzzle.empty() ? json(nullptr) : json(puzzle)}}},
-            {"robot", req.value("robot", json::object())},
-            {"robot_brief", robot_brief(req.value("robot", json::object()))},
+              {"puzzle", library ? json(library->name) : json(nullptr)}}},
+            {"robot", robot},
+            {"robot_brief", robot_brief(robot)},
             {"layout", layout},
-            {"options", req.value("options", json::object())}};
+            {"options", member_or(req, "options", kObject)}};
   } catch (const json::exception&) {
     return nullptr;
   }
