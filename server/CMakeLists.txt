@@ -9,8 +9,8 @@ target_link_libraries(somaplan_engine PUBLIC somaplan_api somaplan_planner somap
                                              spdlog::spdlog nlohmann_json::nlohmann_json
                                              Threads::Threads)
 
-add_library(somaplan_server STATIC src/request_handler.cc src/http_listener.cc src/config.cc
-                                   src/data_dir_lock.cc src/exit_codes.cc)
+add_library(somaplan_server STATIC src/request_handler.cc src/request_memo.cc src/http_listener.cc
+                                   src/config.cc src/data_dir_lock.cc src/exit_codes.cc)
 target_include_directories(somaplan_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(somaplan_server PUBLIC somaplan_engine Boost::headers PRIVATE CLI11::CLI11)
 # Where `cmake --install` puts the page, relative to the daemon's bin/ (config.cc's default).

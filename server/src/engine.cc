@@ -299,17 +299,26 @@ bool Engine::answer_from_cache_pooled(const JobSpec& spec, const JobKeys& keys,
   return answered.get();  // waits: the task refers to this frame's variables
 }
 
-SubmitResult Engine::submit(const JobSpec& spec, const std::string& idem_key,
+PreparedJob prepare_job(JobSpec spec) {
+  PreparedJob p;
+  p.request_json = spec_to_json(spec).dump();
+  p.keys = job_keys(spec);
+  p.spec = std::move(spec);
+  return p;
+}
+
+SubmitResult Engine::submit(const PreparedJob& prepared, const std::string& idem_key,
                             const std::string& body_hash, const std::string& client) {
   SubmitResult result;
   if (!accepting_) {
     result.status = SubmitStatus::draining;
     return result;
   }
-  const JobKeys keys = job_keys(spec);
+  const JobSpec& spec = prepared.spec;
+  const JobKeys& keys = prepared.keys;
   JobRecord job;
   job.id = new_id("j_");
-  job.request_json = spec_to_json(spec).dump();
+  job.request_json = prepared.request_json;
   job.input_key = keys.input_key;
   job.exact_key = keys.exact_key;
   job.shape_hash = keys.shape_hash;

@@ -126,25 +126,35 @@ Response post_job(Ctx& c, const Request& req, const Params&) {
   if (idem.size() > 200)
     throw ApiError(400, "bad_idempotency_key", "Idempotency-Key is longer than 200 characters");
 
-  api::JobSpec spec;
-  try {
-    spec = parse_job_request(req.body);
-  } catch (const InputError&) {
-    // A key answered with an error is recorded too (with the hash of the body as sent): the same
-    // body again gets the same 400, another body 409, never a job under a used key.
-    if (!idem.empty()) {
-      const std::string raw_hash = api::sha256_hex(req.body);
-      const auto seen = c.engine.store().idempotency(idem);
-      if (seen && seen->body_hash != raw_hash)
-        throw ApiError(409, "idempotency_conflict",
-                       "this Idempotency-Key was used with a different request",
-                       {{"job_id", seen->job_id.empty() ? json(nullptr) : json(seen->job_id)}});
-      if (!seen) c.engine.store().record_idempotent_error(idem, raw_hash, 400, unix_now());
+  // An identical body seen lately is not parsed again (request_memo.h): the store still
+  // decides what it is.
+  std::shared_ptr<const RequestMemo::Entry> parsed = c.api.parsed_jobs().find(req.body);
+  if (!parsed) {
+    api::JobSpec spec;
+    try {
+      spec = parse_job_request(req.body);
+    } catch (const InputError&) {
+      // A key answered with an error is recorded too (with the hash of the body as sent): the
+      // same body again gets the same 400, another body 409, never a job under a used key.
+      if (!idem.empty()) {
+        const std::string raw_hash = api::sha256_hex(req.body);
+        const auto seen = c.engine.store().idempotency(idem);
+        if (seen && seen->body_hash != raw_hash)
+          throw ApiError(409, "idempotency_conflict",
+                         "this Idempotency-Key was used with a different request",
+                         {{"job_id", seen->job_id.empty() ? json(nullptr) : json(seen->job_id)}});
+        if (!seen) c.engine.store().record_idempotent_error(idem, raw_hash, 400, unix_now());
+      }
+      throw;
     }
-    throw;
+    auto entry = std::make_shared<RequestMemo::Entry>();
+    entry->job = prepare_job(std::move(spec));
+    entry->body_hash = api::sha256_hex(entry->job.request_json);
+    c.api.parsed_jobs().add(req.body, entry);
+    parsed = std::move(entry);
   }
-  const std::string body_hash = api::sha256_hex(api::spec_to_json(spec).dump());
-  const SubmitResult r = c.engine.submit(spec, idem, body_hash, client_of(req, c.config));
+  const SubmitResult r =
+      c.engine.submit(parsed->job, idem, parsed->body_hash, client_of(req, c.config));
 
   int status = 200;
   const char* disposition = "";

@@ -158,6 +158,41 @@ TEST(Load, IdenticalRepostsAreAnsweredFromTheStoreWithoutCacheWork) {
   EXPECT_EQ(s["cache"]["dedup_hits"], 20);
 }
 
+// Re-posted bodies are parsed once (server/request_memo.h), but what they are answered with is
+// the store's: once the job an identical body named is cancelled, the same bytes make a new
+// job, and that one is the answer from then on. Bodies that differ in one byte stay apart.
+TEST(Load, IdenticalRepostsFollowTheStoredJobNotAParsedCopy) {
+  TestServer::Options o;
+  o.workers = 0;  // the jobs stay queued until cancelled
+  TestServer s(o);
+  const json body = {{"figure", "cube"}, {"options", {{"best_k", 2}}}};
+  const auto first = post_json(s.port, "/v1/jobs", body);
+  ASSERT_EQ(first.status, 202) << first.body;
+  const std::string a = first.body_json()["id"];
+  const auto again = post_json(s.port, "/v1/jobs", body);
+  ASSERT_EQ(again.status, 200) << again.body;
+  EXPECT_EQ(again.body_json()["disposition"], "existing");
+  EXPECT_EQ(again.body_json()["id"], a);
+  EXPECT_EQ(again.body_json()["state"], "queued");
+
+  const auto other =
+      post_json(s.port, "/v1/jobs", {{"figure", "cube"}, {"options", {{"best_k", 3}}}});
+  ASSERT_EQ(other.status, 202) << other.body;
+  EXPECT_NE(other.body_json()["id"], a);
+
+  ASSERT_EQ(http(s.port, "DELETE", "/v1/jobs/" + a).status, 200);
+  const auto after = post_json(s.port, "/v1/jobs", body);
+  ASSERT_EQ(after.status, 202) << "a cancelled job is not an identical request's answer: "
+                               << after.body;
+  const std::string b = after.body_json()["id"];
+  EXPECT_NE(b, a);
+  const auto then = post_json(s.port, "/v1/jobs", body);
+  ASSERT_EQ(then.status, 200) << then.body;
+  EXPECT_EQ(then.body_json()["id"], b);
+  EXPECT_EQ(then.body_json()["state"], "queued");
+  EXPECT_EQ(http(s.port, "GET", "/v1/jobs/" + a).body_json()["state"], "cancelled");
+}
+
 TEST(Load, HealthzAnswersWhileAPostWaitsForTheDatabase) {
   TempDir dir;
   Daemon d(dir.file("data"), {"--io-threads", "1"});

@@ -89,6 +89,16 @@ enum class SubmitStatus {
   draining,
 };
 
+// A job's inputs with what submit() derives from them: the stored request (spec_to_json) and
+// the keys (job_keys). Deriving them is most of the work of an identical request answered
+// "existing", and a pure function of the spec, so a caller may keep one and submit it again.
+struct PreparedJob {
+  JobSpec spec;
+  std::string request_json;
+  JobKeys keys;
+};
+PreparedJob prepare_job(JobSpec spec);
+
 struct SubmitResult {
   SubmitStatus status = SubmitStatus::created;
   storage::JobRecord job;
@@ -113,8 +123,12 @@ class Engine {
 
   // idem_key "" = none; body_hash identifies the request body for the idempotency check;
   // client names who asks (the fair share; "" = not counted).
-  SubmitResult submit(const JobSpec& spec, const std::string& idem_key,
+  SubmitResult submit(const PreparedJob& job, const std::string& idem_key,
                       const std::string& body_hash, const std::string& client = "");
+  SubmitResult submit(const JobSpec& spec, const std::string& idem_key,
+                      const std::string& body_hash, const std::string& client = "") {
+    return submit(prepare_job(spec), idem_key, body_hash, client);
+  }
   // The most queued jobs one client may hold: client_share of max_queued, at least 1.
   int client_queue_share() const;
   storage::CancelOutcome cancel(const std::string& id);

@@ -22,6 +22,7 @@
 #include "somaplan/api/http.h"
 #include "somaplan/api/routes.h"
 #include "somaplan/server/engine.h"
+#include "somaplan/server/request_memo.h"
 
 namespace somaplan::server {
 
@@ -58,6 +59,8 @@ class RequestHandler {
   // The Access-Control-Allow-Origin value for a request's Origin header: origin itself when
   // cors_origin lists it, "*" when cors_origin is "*", else "" (send none).
   std::string allowed_origin(const std::string& origin) const;
+  // Bodies of POST /v1/jobs parsed lately (request_memo.h).
+  RequestMemo& parsed_jobs() { return parsed_jobs_; }
 
  private:
   api::Response dispatch(const api::Request& req);
@@ -70,6 +73,7 @@ class RequestHandler {
   double started_at_;
   mutable std::mutex counts_mutex_;
   std::map<int, uint64_t> responses_by_status_;
+  RequestMemo parsed_jobs_;
 };
 
 }  // namespace somaplan::server
