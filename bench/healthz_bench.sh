@@ -9,8 +9,9 @@
 #   flood     while a second wrk (2 threads, 50 connections) re-posts the solved cube
 #             (identical POST /v1/jobs: every one answered "existing");
 #   bedlam    while two Bedlam jobs (complete search) keep both workers busy.
-# Prints each p99 and its ratio to the baseline, the flood's requests/s, and PASS/FAIL against
-# the target (p99 under 10 ms). Figures vary with the machine's load: quote medians of runs.
+# Prints each p99 (and p50) and its ratio to the baseline, the flood's requests/s, and PASS/FAIL
+# against the target (p99 under 10 ms). Figures vary with the machine's load: quote medians of
+# runs, and compare builds by interleaving their runs.
 set -euo pipefail
 
 BUILD=${1:-build}
@@ -21,19 +22,20 @@ start_daemon --workers 2 --io-threads 2 --grace 0
 CUBE='{"figure": "cube"}'
 plan_cube
 
-# wrk's "99%" line in milliseconds.
-p99_ms() {
-  awk '$1 == "99%" {
+# wrk's latency line for quantile $1 ("99%" unless told) in milliseconds.
+quantile_ms() {
+  awk -v q="${1:-99%}" '$1 == q {
          v = $2; u = v; sub(/[0-9.]+/, "", u); sub(/[a-z]+$/, "", v);
          f = (u == "us") ? 0.001 : (u == "ms") ? 1 : (u == "s") ? 1000 : (u == "m") ? 60000 : 1;
          printf "%.3f\n", v * f }'
 }
 healthz() {  # label -> prints p99 ms, keeps wrk's output in $WORK/$label.txt
   wrk -t1 -c1 -d"${DURATION}s" --latency "$BASE/healthz" >"$WORK/$1.txt"
-  p99_ms <"$WORK/$1.txt"
+  quantile_ms <"$WORK/$1.txt"
 }
 
 BASELINE=$(healthz baseline)
+p50() { quantile_ms 50% <"$WORK/$1.txt"; }
 
 cat >"$WORK/post.lua" <<LUA
 wrk.method = "POST"
@@ -61,7 +63,7 @@ curl -s -X DELETE "$BASE/v1/jobs/$B1" >/dev/null
 curl -s -X DELETE "$BASE/v1/jobs/$B2" >/dev/null
 
 echo
-printf "%-44s %10s %10s\n" "/healthz p99 (wrk -t1 -c1 -d${DURATION}s)" "ms" "x baseline"
+printf "%-44s %10s %10s %10s\n" "/healthz p99 (wrk -t1 -c1 -d${DURATION}s)" "ms" "x baseline" "p50 ms"
 for row in "baseline:$BASELINE" "flood:$FLOODED" "bedlam:$BEDLAM"; do
   label=${row%%:*} v=${row#*:}
   case $label in
@@ -69,7 +71,8 @@ for row in "baseline:$BASELINE" "flood:$FLOODED" "bedlam:$BEDLAM"; do
     flood) what="identical-POST flood (wrk -t2 -c50)" ;;
     bedlam) what="two Bedlam jobs running ($STILL)" ;;
   esac
-  printf "%-44s %10s %10s\n" "$what" "$v" "$(awk -v a="$v" -v b="$BASELINE" 'BEGIN { printf "%.2f", (b > 0) ? a / b : 0 }')"
+  printf "%-44s %10s %10s %10s\n" "$what" "$v" \
+    "$(awk -v a="$v" -v b="$BASELINE" 'BEGIN { printf "%.2f", (b > 0) ? a / b : 0 }')" "$(p50 "$label")"
 done
 echo "flood: ${FLOOD_RPS} POST/s, non-2xx: ${FLOOD_NON2XX:-0}"
 verdict=PASS
