@@ -4,7 +4,7 @@
 if(NOT TARGET somaplan_sim)
   return()  # clients/ not built
 endif()
-add_executable(sim_tests interpreter_test.cc figures_test.cc mutation_test.cc cli_test.cc
+add_executable(sim_tests interpreter_test.cc figures_test.cc mutation_test.cc cli_test.cc bedlam_test.cc world_test.cc
                          perturb_test.cc)
 target_link_libraries(sim_tests PRIVATE somaplan_sim somaplan_planner GTest::gtest_main)
 add_dependencies(sim_tests adept-sim somaplan)

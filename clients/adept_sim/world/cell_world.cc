@@ -23,8 +23,10 @@ bool in_pat(const val2::Site& site, const std::set<std::string>& pats) {
   return pats.count(site.program) > 0;
 }
 
+}  // namespace
+
 // 2-D convex hull (monotone chain), counter-clockwise.
-std::vector<Eigen::Vector2d> hull(std::vector<Eigen::Vector2d> p) {
+std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> p) {
   std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
@@ -55,8 +57,6 @@ bool strictly_inside(const std::vector<Eigen::Vector2d>& h, const Eigen::Vector2
   }
   return true;
 }
-
-}  // namespace
 
 bool square(const Eigen::Matrix3d& r, double tol) {
   for (int i = 0; i < 3; ++i)
@@ -513,7 +513,7 @@ double CellWorld::settle(int i, bool* stable) {
         for (double y : {y0, y1}) corners.emplace_back(x, y);
     }
   }
-  *stable = strictly_inside(hull(corners), centroid);
+  *stable = strictly_inside(convex_hull(corners), centroid);
   return std::max(0.0, fall);
 }
 

@@ -140,4 +140,10 @@ class CellWorld : public val2::Robot {
 // Whether a rotation is a quarter-turn one (every entry 0 or +-1 within tol).
 bool square(const Eigen::Matrix3d& r, double tol = 1e-6);
 
+// The convex hull of points (counter-clockwise), as a rest's contact squares are judged (RULES.md
+// 6): the corners of the squares a part rests on.
+std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> points);
+// Whether q is strictly inside a counter-clockwise convex hull (on an edge is outside).
+bool strictly_inside(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& q);
+
 }  // namespace somaplan::sim

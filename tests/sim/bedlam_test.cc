@@ -1,0 +1,38 @@
+// Bedlam's plans executed as motion (issue 11's last finding): 13 parts, 4 layers, pads up to 7
+// deep, tilted gets. The plans are found with a solution limit, not a deadline, on one thread,
+// so that they are the same on every machine; among them were plans the cell faulted on only by
+// round-off ("M topples after the push", "released T falls 4.76 mm"; world_test.cc has each).
+#include <gtest/gtest.h>
+
+#include "sim_support.h"
+
+namespace somaplan {
+namespace {
+
+TEST(SimBedlam, PlansWithinASolutionLimitBuildTheCubeUnderThreeRobots) {
+  const Figure* f = find_figure("bedlam");
+  ASSERT_NE(f, nullptr);
+  const Puzzle* puzzle = find_puzzle(f->puzzle);
+  int runs = 0;
+  for (const auto& [robot_name, robot] : testing::sim_robots()) {
+    PlanOptions options;
+    options.best_k = 12;
+    options.boredom = false;
+    options.max_solutions = 3000;
+    options.threads = 1;
+    const PlanResult planned = plan_assembly(f->shape, puzzle->parts, default_layout(puzzle->parts),
+                                             robot, options, nullptr);
+    ASSERT_FALSE(planned.plans.empty()) << robot_name;
+    for (size_t i = 0; i < planned.plans.size(); ++i) {
+      const std::string what = "bedlam plan " + std::to_string(i) + ", " + robot_name;
+      const sim::RunResult r = testing::simulate(planned.plans[i]);
+      EXPECT_TRUE(r.ok) << what << ": " << r.fault;
+      EXPECT_EQ(r.built, sorted(planned.plans[i].target.cells)) << what;
+      ++runs;
+    }
+  }
+  EXPECT_GE(runs, 30);
+}
+
+}  // namespace
+}  // namespace somaplan
