@@ -10,6 +10,9 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kRestMm = 0.5;  // a support within this below (or above) a bottom face holds it
+// Lengths equal to within this are equal (mm): the poses compose turns and shifts, so one edge
+// or one fall comes out of two computations a few ulps apart. Far below any tolerance.
+constexpr double kRoundOffMm = 1e-6;
 
 std::string fmt(double v, int decimals = 2) {
   char buf[64];
@@ -25,11 +28,16 @@ bool in_pat(const val2::Site& site, const std::set<std::string>& pats) {
 
 }  // namespace
 
-// 2-D convex hull (monotone chain), counter-clockwise.
+// 2-D convex hull (monotone chain), counter-clockwise. The points are first snapped to the
+// round-off grid: corners of one edge that differ by ulps would otherwise sort out of their
+// order along the edge, and the chain, taking them as collinear, drops the wrong one (the hull
+// came out non-convex and a stable part "toppled").
 std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> p) {
+  for (Eigen::Vector2d& q : p) q = (q / kRoundOffMm).array().round().matrix() * kRoundOffMm;
   std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
   if (p.size() < 3) return p;
   std::vector<Eigen::Vector2d> h(2 * p.size());
   size_t k = 0;
@@ -438,7 +446,8 @@ void CellWorld::release(const val2::Site& site) {
   const double fall = settle(part, &stable);
   const double allowance = settings_.drop + cell_.tolerances.fall_cubits * settings_.cubit;
   if (!std::isfinite(fall)) throw Fault(site, "released " + p.name + " lands on no table");
-  if (fall > allowance)
+  // Inclusive (a fall of exactly the allowance is within it), whichever way the round-off went.
+  if (fall > allowance + kRoundOffMm)
     throw Fault(site, "released " + p.name + " falls " + fmt(fall) + " mm (the drop allowance is " +
                           fmt(settings_.drop) + " mm, tolerance " +
                           fmt(cell_.tolerances.fall_cubits * settings_.cubit) + ")");
@@ -528,7 +537,7 @@ void CellWorld::settle_all(const val2::Site& site, const char* after) {
   for (int i : order) {
     bool stable = true;
     const double fall = settle(i, &stable);
-    if (!std::isfinite(fall) || fall > cell_.tolerances.fall_cubits * settings_.cubit)
+    if (!std::isfinite(fall) || fall > cell_.tolerances.fall_cubits * settings_.cubit + kRoundOffMm)
       throw Fault(site, parts_[i].name + " loses its support after " + after +
                             (std::isfinite(fall) ? " and falls " + fmt(fall) + " mm" : ""));
     if (!stable) throw Fault(site, parts_[i].name + " topples after " + after);
