@@ -6,10 +6,10 @@
 // - the last part's displaced pose must settle (planner/src/assemble/displaced_pose.h);
 // - the puts must clear every part where it stands, pads included: no face to face contact
 //   without a pad, no neighbour reaching into a finger cell (padded_clearance.h).
-// One finding is still open, and recognised here by name and kind only: some of Bedlam's plans
-// (13 parts, 4 layers; which plans the 10 s deadline finds depends on the machine) end with a
-// part that topples after its push or falls further than the drop allowance where it is released
-// (issue 11's closing note). Every other fault, on any figure, fails the test.
+// The last finding, some of Bedlam's plans (13 parts, 4 layers) faulting with "M topples after
+// the push" or "released T falls 4.76 mm", was the cell's round-off, not the plans: a contact
+// hull of corners a few ulps apart, and a fall of exactly the allowance (world_test.cc;
+// bedlam_test.cc runs Bedlam's plans found within a solution limit). Any fault fails the test.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -25,7 +25,7 @@ using testing::simulate;
 
 TEST(SimAllFigures, EveryPlannedFigureExecutes) {
   if (std::getenv("SOMAPLAN_SLOW_TESTS") == nullptr) GTEST_SKIP() << "set SOMAPLAN_SLOW_TESTS=1";
-  int built = 0, runs = 0, figures_planned = 0, bedlam_open = 0;
+  int built = 0, runs = 0, figures_planned = 0;
   for (const auto& [robot_name, base] : testing::sim_robots()) {
     RobotSettings robot = base;
     robot.solution_budget_s = 2;
@@ -41,19 +41,14 @@ TEST(SimAllFigures, EveryPlannedFigureExecutes) {
         if (r.ok) {
           EXPECT_EQ(r.built, sorted(plans[i].target.cells)) << what;
           ++built;
-        } else if (f.name == "bedlam" && (r.fault.find("topples") != std::string::npos ||
-                                          r.fault.find(" falls ") != std::string::npos)) {
-          ++bedlam_open;
-          std::printf("open finding: %s: %s\n", what.c_str(), r.fault.c_str());
         } else {
           ADD_FAILURE() << what << ": " << r.fault;
         }
       }
     }
   }
-  std::printf("built %d of %d plan runs (%d figure runs); Bedlam's open finding: %d\n", built, runs,
-              figures_planned, bedlam_open);
-  EXPECT_EQ(built + bedlam_open, runs);
+  std::printf("built %d of %d plan runs (%d figure runs)\n", built, runs, figures_planned);
+  EXPECT_EQ(built, runs);
   EXPECT_GT(figures_planned, 0);
 }
 
