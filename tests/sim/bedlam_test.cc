@@ -34,13 +34,11 @@ TEST(SimBedlam, PlansWithinASolutionLimitBuildTheCubeUnderThreeRobots) {
   EXPECT_GE(runs, 30);
 }
 
-// Open (issue 11, after the round-off): further down the ranking some Bedlam plans really fault
-// while zvpaticube closes the pads. A pat drives the parts under an upper part to their closed
-// place while the upper part, not met by that pat, stays at its pads: F or X is left on a strip
-// 0.075 cubit wide, its centre 0.4 cubit beyond it, and topples ("F topples after the push").
-// The planner does not yet judge stability while the pads close. Disabled until it does; run it
-// with --gtest_also_run_disabled_tests (about a minute: 40000 solutions on one thread).
-TEST(SimBedlam, DISABLED_SixtyPlansOfFortyThousandSolutionsBuild) {
+// Further down the ranking some Bedlam plans really faulted while zvpaticube closes the pads: a
+// pat drives the parts under an upper part to their closed place while the upper part, not met
+// by that pat, stays at its pads: F or X was left on a strip 0.075 cubit wide, its centre 0.4
+// cubit beyond it, and toppled ("F topples after the push"; planner/src/assemble/closing_pads.h).
+TEST(SimBedlam, TheBestPlansOfFortyThousandSolutionsBuild) {
   const Figure* f = find_figure("bedlam");
   ASSERT_NE(f, nullptr);
   const Puzzle* puzzle = find_puzzle(f->puzzle);
@@ -51,7 +49,7 @@ TEST(SimBedlam, DISABLED_SixtyPlansOfFortyThousandSolutionsBuild) {
   options.threads = 1;
   const PlanResult planned = plan_assembly(f->shape, puzzle->parts, default_layout(puzzle->parts),
                                            RobotSettings{}, options, nullptr);
-  ASSERT_EQ(planned.plans.size(), 60u);
+  ASSERT_GE(planned.plans.size(), 30u);
   for (size_t i = 0; i < planned.plans.size(); ++i) {
     const sim::RunResult r = testing::simulate(planned.plans[i]);
     EXPECT_TRUE(r.ok) << "bedlam plan " << i << ": " << r.fault;

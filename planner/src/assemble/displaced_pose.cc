@@ -48,6 +48,14 @@ bool strictly_inside_hull(std::vector<Point> pts, Point c) {
 
 }  // namespace
 
+bool rests_stably(const std::vector<Square>& contacts, double cx, double cy) {
+  std::vector<Point> corners;
+  for (const Square& q : contacts)
+    for (double x : {q.x0, q.x1})
+      for (double y : {q.y0, q.y1}) corners.push_back({x, y});
+  return strictly_inside_hull(std::move(corners), {cx, cy});
+}
+
 bool push_settles(const Cells& final_cells, Cell shift, double pad_x, double pad_y,
                   const Supports& supports) {
   const size_t n = final_cells.size();

@@ -37,6 +37,10 @@ struct Supports {
   std::vector<std::vector<Square>> tops;
 };
 
+// Whether a part whose cubie centres average (cx, cy) rests stably on the contact squares (each
+// of its bottom squares clipped to what it rests on): strictly inside their convex hull.
+bool rests_stably(const std::vector<Square>& contacts, double cx, double cy);
+
 // final_cells: the pushed part's final cells; shift: displaced minus final, one cell along x or
 // y; pad: the pushed part's own pad displacement (x, y), cubits.
 bool push_settles(const Cells& final_cells, Cell shift, double pad_x, double pad_y,
