@@ -162,12 +162,17 @@ TEST(AnytimePlan, UnreachableOrientationsAreRejectedBeforeOrdering) {
   // RULES.md alone (RULES.md 8's 4704), then the planner's default, stricter readings
   // (docs/assembly-planner.md, "Stricter than RULES.md": 640 of them settle and keep their pads).
   for (const bool rules_only : {true, false}) {
-    o.settled_push = o.padded_clearance = !rules_only;
+    o.settled_push = o.padded_clearance = o.stable_pad_closing = !rules_only;
     const PlanResult r =
         plan_assembly(figure("cube"), parts, default_layout(parts), RobotSettings{}, o, nullptr);
     EXPECT_GT(r.solutions_unreachable, 0u);
     EXPECT_EQ(r.solutions_examined + r.solutions_unreachable, 11520u);
-    EXPECT_EQ(r.failures[static_cast<int>(Failure::none)], rules_only ? 4704u : 640u);
+    // Of the 640, those where a part could topple while the pads close are refused too.
+    EXPECT_EQ(r.failures[static_cast<int>(Failure::none)] + r.unstable_closing,
+              rules_only ? 4704u : 640u);
+    if (!rules_only) {
+      EXPECT_GT(r.unstable_closing, 0u);
+    }
   }
 }
 

@@ -115,7 +115,7 @@ TEST(DisplacedPose, EveryCubePlanPushesOnlyWhereThePartSettles) {
   PlanOptions o;
   o.boredom = false;
   o.best_k = 5000;
-  o.padded_clearance = false;  // this reading alone
+  o.padded_clearance = o.stable_pad_closing = false;  // this reading alone
   const PlanResult strict = plan_assembly(find_figure("cube")->shape, parts, default_layout(parts),
                                           RobotSettings{}, o, nullptr);
   o.settled_push = false;
@@ -152,7 +152,7 @@ TEST(DisplacedPose, CensusKeepsRulesFiguresAndAddsTheSettledOnes) {
   PlanOptions o;
   o.boredom = false;
   o.best_k = 5000;
-  o.padded_clearance = false;  // the census judges the settled push alone
+  o.padded_clearance = o.stable_pad_closing = false;  // the census judges the settled push alone
   const PlanResult strict =
       plan_assembly(cube, parts, default_layout(parts), RobotSettings{}, o, nullptr);
   EXPECT_EQ(strict.plans.size(), c.assemblable_settled_push[2]);

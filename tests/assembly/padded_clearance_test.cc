@@ -82,7 +82,7 @@ TEST(PaddedClearance, RefusedSolutionsAreCounted) {
   PlanOptions o;
   o.boredom = false;
   o.best_k = 5000;
-  o.settled_push = false;
+  o.settled_push = o.stable_pad_closing = false;
   const PlanResult strict = plan_assembly(find_figure("cube")->shape, parts, default_layout(parts),
                                           RobotSettings{}, o, nullptr);
   o.padded_clearance = false;

@@ -34,7 +34,7 @@ TEST(Plan, CubeBestPlanIsCheckedAndMinimal) {
   PartSet parts = soma_parts();
   PlanOptions o;
   o.boredom = false;
-  o.settled_push = o.padded_clearance = false;  // RULES.md alone (8's figures)
+  o.settled_push = o.padded_clearance = o.stable_pad_closing = false;  // RULES.md alone (8)
   PlanResult r =
       plan_assembly(figure("cube"), parts, default_layout(parts), RobotSettings{}, o, nullptr);
   ASSERT_EQ(r.status, PlanStatus::succeeded);
@@ -62,7 +62,7 @@ TEST(Plan, EveryAssemblableCubeSolutionYieldsACheckedPlanRankedInOrder) {
   PartSet parts = soma_parts();
   PlanOptions o;
   o.boredom = false;
-  o.settled_push = o.padded_clearance = false;  // RULES.md alone (8's figures)
+  o.settled_push = o.padded_clearance = o.stable_pad_closing = false;  // RULES.md alone (8)
   o.best_k = 5000;
   PlanResult r =
       plan_assembly(figure("cube"), parts, default_layout(parts), RobotSettings{}, o, nullptr);

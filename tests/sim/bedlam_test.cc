@@ -1,7 +1,8 @@
 // Bedlam's plans executed as motion (issue 11's last finding): 13 parts, 4 layers, pads up to 7
 // deep, tilted gets. The plans are found with a solution limit, not a deadline, on one thread,
-// so that they are the same on every machine; among them were plans the cell faulted on only by
-// round-off ("M topples after the push", "released T falls 4.76 mm"; world_test.cc has each).
+// so that they are the same on every machine. Among them were plans the cell faulted on only by
+// round-off ("M topples after the push", "released T falls 4.76 mm"; world_test.cc has each,
+// since closing_pads.h now refuses M's plan too) and, further down, real topples.
 #include <gtest/gtest.h>
 
 #include "sim_support.h"
@@ -31,7 +32,7 @@ TEST(SimBedlam, PlansWithinASolutionLimitBuildTheCubeUnderThreeRobots) {
       ++runs;
     }
   }
-  EXPECT_GE(runs, 30);
+  EXPECT_GE(runs, 12);
 }
 
 // Further down the ranking some Bedlam plans really faulted while zvpaticube closes the pads: a

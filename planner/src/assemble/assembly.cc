@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "closing_pads.h"
 #include "displaced_pose.h"
 #include "ordering.h"
 #include "padded_clearance.h"
@@ -376,6 +377,14 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
       unsettled_push = by_rules && v.with_push <= kGraspable;
     }
     Failure f = classify(v, pads.cycle);
+    // Stricter than RULES.md 6-7 (closing_pads.h): assemblable, but a part can topple while the
+    // final pats close the pads. Counted with the pads that cannot be used (pad_cycle).
+    uint64_t unstable_closing = 0;
+    if (options.stable_pad_closing && f == Failure::none &&
+        !pads_close_stably(target, s, pads, robot.pad_cubits)) {
+      f = Failure::pad_cycle;
+      unstable_closing = 1;
+    }
     bool bored_here = false;
     uint64_t rejected = 0, refused = 0;
     std::string rejection;
@@ -429,6 +438,7 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
       result.wrist_refused += refused;
       result.padded_conflict += padded_conflict;
       result.unsettled_push += unsettled_push;
+      result.unstable_closing += unstable_closing;
       if (!rejection.empty()) result.last_rejection = rejection;
       ++result.failures[static_cast<int>(f)];
       result.ordering_seconds += (now_ns() - sink_start) * 1e-9;

@@ -44,6 +44,10 @@ struct PlanOptions {
   // only where, with every part at its pads, it meets no part face to face without a pad and no
   // neighbour reaches into a finger cell. false: RULES.md alone.
   bool padded_clearance = true;
+  // Stricter than RULES.md 6-7 (planner/src/assemble/closing_pads.h): a solution is used only
+  // where every part stays stable while the final pats close the pads, whichever parts they
+  // close first. false: RULES.md alone.
+  bool stable_pad_closing = true;
 };
 
 // The tie-break of the ranking above, part of a plan's identity: for each target cell in sorted
@@ -129,8 +133,8 @@ struct Census {
   // RULES.md 8's figures, a stricter reading beside them.
   uint64_t put_graspable_settled_push = 0;
   std::vector<uint64_t> assemblable_settled_push;
-  std::vector<uint64_t> failures;     // indexed by Failure
-  uint64_t nodes = 0;                 // ordering search nodes
+  std::vector<uint64_t> failures;  // indexed by Failure
+  uint64_t nodes = 0;              // ordering search nodes
   double seconds = 0;
   uint64_t entries_tried = 0;  // (part, assemblage) entry tests
   bool cancelled = false;
@@ -169,6 +173,9 @@ struct PlanResult {
   uint64_t unsettled_push = 0;
   // Solutions assemblable by RULES.md alone but refused under PlanOptions::padded_clearance.
   uint64_t padded_conflict = 0;
+  // Solutions assemblable (after the two above) but refused under PlanOptions::stable_pad_closing
+  // (counted in failures as pad_cycle: pads that cannot be closed).
+  uint64_t unstable_closing = 0;
   std::string last_rejection;
 };
 
