@@ -7,11 +7,10 @@
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <iostream>
-#include <sstream>
+#include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -27,6 +26,7 @@
 #include "somaplan/geometry/robot.h"
 #include "somaplan/input/io.h"
 #include "somaplan/input/library.h"
+#include "somaplan/input/read_text.h"
 #include "somaplan/plan/plan_json.h"
 #include "somaplan/version.h"
 
@@ -50,16 +50,9 @@ struct Options {
 
 // The whole file, or standard input for "-".
 std::string read_text(const std::string& path) {
-  if (path == "-") {
-    std::stringstream ss;
-    ss << std::cin.rdbuf();
-    return ss.str();
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw somaplan::InputError("unreadable", path, "cannot read the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::optional<std::string> text = somaplan::read_text_or_stdin(path);
+  if (!text) throw somaplan::InputError("unreadable", path, "cannot read the file");
+  return std::move(*text);
 }
 
 // Every option, declared once: CLI11 parses "--opt value" and "--opt=value" and writes the help.

@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <iostream>
-#include <sstream>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -24,6 +24,7 @@
 #include "link/terminal.h"
 #include "somaplan/api/planned_for.h"
 #include "somaplan/core/errors.h"
+#include "somaplan/input/read_text.h"
 #include "somaplan/version.h"
 
 namespace {
@@ -50,16 +51,9 @@ struct Options {
 };
 
 std::string read_file(const std::string& path) {
-  if (path == "-") {
-    std::stringstream ss;
-    ss << std::cin.rdbuf();
-    return ss.str();
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw somaplan::InputError("unreadable", path, "cannot read the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::optional<std::string> text = somaplan::read_text_or_stdin(path);
+  if (!text) throw somaplan::InputError("unreadable", path, "cannot read the file");
+  return std::move(*text);
 }
 
 // --robot FILE: the robot settings' hash (planned_for.h), as the daemon lists it per plan.

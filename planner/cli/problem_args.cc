@@ -2,26 +2,20 @@
 
 #include <algorithm>
 #include <cctype>
-#include <fstream>
-#include <iostream>
-#include <sstream>
+#include <optional>
+#include <utility>
 
 #include "somaplan/core/errors.h"
 #include "somaplan/input/io.h"
 #include "somaplan/input/library.h"
+#include "somaplan/input/read_text.h"
 
 namespace somaplan::cli {
 
 std::string read_text_file(const std::string& path, const std::string& option) {
-  std::ostringstream s;
-  if (path == "-") {
-    s << std::cin.rdbuf();
-    return s.str();
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot_read", option, "cannot read file '" + path + "'");
-  s << in.rdbuf();
-  return s.str();
+  std::optional<std::string> text = read_text_or_stdin(path);
+  if (!text) throw InputError("cannot_read", option, "cannot read file '" + path + "'");
+  return std::move(*text);
 }
 
 void add_problem_options(CLI::App& cmd, ProblemOptions& o) {

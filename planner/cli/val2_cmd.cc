@@ -4,10 +4,8 @@
 // naming the step and motion. docs/val2.md defines the program.
 #include <cctype>
 #include <cstdio>
-#include <fstream>
-#include <iostream>
 #include <memory>
-#include <sstream>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -15,6 +13,7 @@
 #include "commands.h"
 #include "somaplan/check/check.h"
 #include "somaplan/core/errors.h"
+#include "somaplan/input/read_text.h"
 #include "somaplan/plan/plan_json.h"
 #include "somaplan/val2/val2.h"
 
@@ -28,18 +27,6 @@ struct Val2CommandOptions {
   Val2Options val2;
   long index = 0;
 };
-
-std::string read_text(const std::string& path) {
-  std::ostringstream s;
-  if (path == "-") {
-    s << std::cin.rdbuf();
-  } else {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw somaplan::InputError("unreadable", path, "cannot open the plan file");
-    s << in.rdbuf();
-  }
-  return s.str();
-}
 
 bool valid_name(const std::string& n) {
   if (n.empty() || n.size() > 15 || !std::isalpha(static_cast<unsigned char>(n[0]))) return false;
@@ -58,9 +45,10 @@ int run_val2(const Val2CommandOptions& o) {
                      "(at most 15), got '" +
                          options.program + "'");
   nlohmann::json j;
-  const std::string text = read_text(path);
+  const std::optional<std::string> text = read_text_or_stdin(path);
+  if (!text) throw InputError("unreadable", path, "cannot open the plan file");
   try {
-    j = nlohmann::json::parse(text);
+    j = nlohmann::json::parse(*text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError("bad_json", path, e.what());
   }

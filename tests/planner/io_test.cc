@@ -3,12 +3,17 @@
 #include "somaplan/input/io.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 
 #include "somaplan/core/errors.h"
+#include "somaplan/input/read_text.h"
 
 namespace somaplan {
 namespace {
@@ -355,6 +360,41 @@ TEST(PartsJson, NamesAndSetErrors) {
         parse_parts_json(R"({"parts": {"a": [[0,0,0],[1,0,0]], "b": [[0,0,0],[1,0,0]]}})", small);
       },
       "too_many_cells", "parts.b", "the parts hold more than 3 cells; the limit is 3");
+}
+
+// --- reading a file or standard input ---------------------------------------------------------
+
+// A folder of its own under the system's temporary one, removed at the end.
+struct TempDir {
+  std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("somaplan-io-test-" + std::to_string(::getpid()));
+  TempDir() { std::filesystem::create_directories(path); }
+  ~TempDir() { std::filesystem::remove_all(path); }
+};
+
+TEST(ReadText, FileBytesAsTheyAre) {
+  const TempDir dir;
+  const std::string bytes("a\r\n\0b\xff\n", 7);
+  const std::string path = (dir.path / "bytes.txt").string();
+  std::ofstream(path, std::ios::binary) << bytes;
+  EXPECT_EQ(read_text_or_stdin(path), bytes);
+  const std::string empty = (dir.path / "empty.txt").string();
+  std::ofstream(empty, std::ios::binary).close();
+  EXPECT_EQ(read_text_or_stdin(empty), std::string());  // read, not missing
+}
+
+TEST(ReadText, DashReadsStandardInput) {
+  std::istringstream in("###\n");
+  EXPECT_EQ(read_text_or_stdin("-", in), "###\n");
+  std::istringstream nothing;
+  EXPECT_EQ(read_text_or_stdin("-", nothing), std::string());
+}
+
+TEST(ReadText, MissingFileOrDirectoryIsNullopt) {
+  const TempDir dir;
+  EXPECT_EQ(read_text_or_stdin((dir.path / "absent.txt").string()), std::nullopt);
+  EXPECT_EQ(read_text_or_stdin(dir.path.string()), std::nullopt);
+  EXPECT_EQ(read_text_or_stdin(""), std::nullopt);
 }
 
 }  // namespace
