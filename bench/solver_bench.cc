@@ -45,7 +45,7 @@ void counters(benchmark::State& state, const SolveStats& st, double search_secon
   state.counters["dead_parts"] = static_cast<double>(st.dead_parts);
 }
 
-void run(benchmark::State& state, const char* shape, SolveMode mode, SolverOptions options) {
+void run(benchmark::State& state, const char* shape, SolveMode mode, const SolverOptions& options) {
   const Figure& f = figure(shape);
   SolveStats st;
   double search_seconds = 0;
@@ -59,7 +59,7 @@ void run(benchmark::State& state, const char* shape, SolveMode mode, SolverOptio
 
 // Every Soma figure of the library counted (fixed-position solutions) in one run; the counters
 // are the sums over the figures.
-void run_soma_figures(benchmark::State& state, SolverOptions options) {
+void run_soma_figures(benchmark::State& state, const SolverOptions& options) {
   SolveStats sum;
   double search_seconds = 0;
   int n = 0;

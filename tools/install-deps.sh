@@ -21,6 +21,7 @@ PACKAGES=(
   sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev          # libFuzzer for tools/fuzz.sh
+  clang-tidy                        # tools/tidy.sh, ctest tidy_clean (label lint)
   chromium                          # the dashboard's browser tests
   curl wrk hyperfine                # the README's round trip and bench/ scripts
   python3                           # tests/docs: the README's and docs' examples, run

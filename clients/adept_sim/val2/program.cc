@@ -286,7 +286,7 @@ std::string parse_block(const std::string& prog, const std::vector<std::string>&
     if (text.empty()) continue;
     Lexer lex(prog, line_no, text);
     if (lex.peek().kind != Token::Kind::name) lex.fail("a statement starts with an instruction");
-    const std::string word = upper(lex.peek().text);
+    std::string word = upper(lex.peek().text);
     if (word == "END" || word == "ELSE") {
       lex.next();
       lex.expect_end();
