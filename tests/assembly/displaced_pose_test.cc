@@ -16,7 +16,6 @@ namespace somaplan {
 namespace {
 
 using detail::push_settles;
-using detail::Square;
 using detail::Supports;
 
 // The table at z = 0 and the tops of an assemblage's cubies, each moved by (dx, dy) cubits.

@@ -89,7 +89,7 @@ inline int exit_status(int wait_status) {
 
 class Child {
  public:
-  Child(std::vector<std::string> argv, const std::string& scratch, SpawnOptions options = {})
+  Child(std::vector<std::string> argv, const std::string& scratch, const SpawnOptions& options = {})
       : scratch_(scratch), options_(options) {
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
@@ -123,6 +123,7 @@ class Child {
       posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
                                        0644);
     std::vector<char*> args;
+    args.reserve(argv.size() + 1);
     for (auto& a : argv) args.push_back(a.data());
     args.push_back(nullptr);
     const int rc = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ);
@@ -231,7 +232,7 @@ class Child {
 // Runs argv to its end (or the deadline) with stdout and stderr captured.
 inline Result run(std::vector<std::string> argv, const std::string& scratch,
                   std::chrono::milliseconds timeout = std::chrono::seconds(30),
-                  SpawnOptions options = {}) {
+                  const SpawnOptions& options = {}) {
   Child c(std::move(argv), scratch, options);
   return c.wait_for(timeout);
 }
@@ -239,7 +240,7 @@ inline Result run(std::vector<std::string> argv, const std::string& scratch,
 // The same with a scratch path of its own.
 inline Result run(std::vector<std::string> argv,
                   std::chrono::milliseconds timeout = std::chrono::seconds(30),
-                  SpawnOptions options = {}) {
+                  const SpawnOptions& options = {}) {
   const std::string scratch = scratch_path("run");
   Result r = run(std::move(argv), scratch, timeout, options);
   std::error_code ec;
