@@ -84,6 +84,8 @@ __attribute__((target("avx2,popcnt"))) uint32_t covering_avx2(const uint64_t* ma
                                                               uint32_t end, int bit, uint32_t* out,
                                                               uint32_t n) {
   const CompressTables& t = tables();
+  // The mask's 64 bits as the intrinsic's signed type: a same-width reinterpretation.
+  // NOLINTNEXTLINE(bugprone-misplaced-widening-cast)
   const __m256i probe = _mm256_set1_epi64x(static_cast<long long>(uint64_t{1} << bit));
   const __m256i zero = _mm256_setzero_si256();
   __m128i index =
