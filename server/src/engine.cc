@@ -592,6 +592,7 @@ void Engine::run_job(const JobRecord& job, const std::string& owner) {
   // The plans keep the ids they were published under.
   std::vector<PlanRecord> plans = plan_records(*running, job.id, keys.shape_hash, result.plans);
   std::vector<std::string> ids;
+  ids.reserve(plans.size());
   for (const PlanRecord& p : plans) ids.push_back(p.id);
   // The state says how the run ended, whatever it found (docs/api.md "Job states"): a job
   // stopped by its deadline is bored and a cancelled one cancelled, each keeping and listing
