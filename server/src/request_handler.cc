@@ -429,6 +429,7 @@ Response get_stats(Ctx& c, const Request& req, const Params&) {
 
 Response list_workers(Ctx& c, const Request&, const Params&) {
   std::vector<std::string> owners;
+  // NOLINTNEXTLINE(performance-inefficient-vector-operation): a few workers, once per request
   for (int i = 0; i < c.engine.config().workers; ++i) owners.push_back(c.engine.worker_owner(i));
   storage::JobFilter running;
   running.state = storage::kRunning;
