@@ -6,12 +6,13 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <stdexcept>
 #include <thread>
 
 #include "client/fetch.h"
 #include "client/http.h"
-#include "somaplan/core/errors.h"
 #include "somaplan/api/sha256.h"
+#include "somaplan/core/errors.h"
 
 namespace {
 
@@ -25,7 +26,8 @@ class OneShotServer {
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    if (::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0)
+      throw std::runtime_error("cannot bind a loopback port");
     ::listen(fd_, 4);
     socklen_t len = sizeof a;
     ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
@@ -104,6 +106,7 @@ TEST(Fetch, EveryDigestFormIsChecked) {
       {"ETag: \"" + hex + "\"\r\n", "ETag"},
   };
   std::vector<std::string> responses;
+  responses.reserve(forms.size());
   for (const auto& f : forms) responses.push_back(response(kBody, f.first));
   OneShotServer server(responses);
   for (const auto& f : forms) {

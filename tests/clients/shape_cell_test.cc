@@ -79,7 +79,7 @@ class ShapeCell : public ::testing::Test {
   // Waits for the job to end; returns its view.
   static json finished(const std::string& id) {
     for (int i = 0; !id.empty() && i < 1200; ++i) {
-      const json j = json::parse(get("/v1/jobs/" + id).body);
+      json j = json::parse(get("/v1/jobs/" + id).body);
       if (j["state"] != "queued" && j["state"] != "running") return j;
       std::this_thread::sleep_for(50ms);
     }

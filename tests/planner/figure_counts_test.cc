@@ -72,8 +72,8 @@ Counts count(const Figure& f, const PartSet& parts) {
   for (const Symmetry& s : group) {
     Perm p{all_rotations()[s.rotation].proper(), {}};
     for (Cell c : cells) p.to.push_back(index.at(all_rotations()[s.rotation].apply(c) + s.offset));
-    perms.push_back(std::move(p));
     out.rotations += p.proper;
+    perms.push_back(std::move(p));
   }
   out.symmetries = static_cast<int>(group.size());
 

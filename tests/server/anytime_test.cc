@@ -222,6 +222,7 @@ PlanRecord plan(const std::string& id, const std::string& job, int rank) {
 
 std::vector<std::string> ids_of(const std::vector<PlanRecord>& plans) {
   std::vector<std::string> out;
+  out.reserve(plans.size());
   for (const auto& p : plans) out.push_back(p.id);
   return out;
 }

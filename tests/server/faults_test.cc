@@ -85,7 +85,7 @@ std::string make_database(const std::string& data_dir, const std::vector<std::st
   EXPECT_NE(d.port, 0) << slurp(d.log);
   auto r = post_json(d.port, "/v1/jobs", cube_job(0));
   EXPECT_EQ(r.status, 202) << r.body;
-  const std::string id = r.body_json().value("id", "");
+  std::string id = r.body_json().value("id", "");
   EXPECT_EQ(wait_for_job(d.port, id, 30).value("state", ""), "succeeded");
   EXPECT_EQ(d.terminate_and_wait(20), 0);
   return id;
