@@ -108,6 +108,8 @@ __attribute__((target("avx2,popcnt"))) int narrow_kinds_avx2(
 __attribute__((target("avx2,popcnt"))) uint32_t covering_sparse_avx2(const uint64_t* masks,
                                                                      uint32_t n, int bit,
                                                                      uint32_t* out) {
+  // The mask's 64 bits as the intrinsic's signed type: a same-width reinterpretation.
+  // NOLINTNEXTLINE(bugprone-misplaced-widening-cast)
   const __m256i probe = _mm256_set1_epi64x(static_cast<long long>(uint64_t{1} << bit));
   uint32_t found = 0;
   for (uint32_t i = 0; i < n; i += 4) {
