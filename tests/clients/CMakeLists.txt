@@ -20,4 +20,4 @@ endif()
 target_compile_definitions(clients_tests PRIVATE
   SOMAPLAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   SOMAPLAN_HAVE_DAEMON=${CLIENTS_HAVE_DAEMON})
-gtest_discover_tests(clients_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+gtest_discover_tests(clients_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${SOMAPLAN_CASE_TIMEOUT})

@@ -8,7 +8,7 @@ target_compile_definitions(server_tests PRIVATE
   SOMAPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SOMAPLAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(server_tests somaplan-daemon)
-gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${SOMAPLAN_CASE_TIMEOUT})
 # The planning-dominated cases carry the label `long_plans`, which the sanitizer presets skip.
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
              ${CMAKE_CURRENT_SOURCE_DIR}/long_plans_labels.cmake)

@@ -116,7 +116,8 @@ TEST(Anytime, BedlamPublishesItsFirstPlanWhileRunning) {
   EXPECT_EQ(w.first_plan_status, 200) << "a listed plan of a running job could not be fetched";
   EXPECT_TRUE(w.still_running_after) << "the job ended before the plan was seen running";
   std::cerr << "first Bedlam plan listed after " << w.first_plan_s << " s\n";
-  EXPECT_LT(w.first_plan_s, 20.0);  // about a second on a quiet machine; the bound is for load
+  // About a second on a quiet machine; the bound is for load (and the sanitizers' time scale).
+  EXPECT_LT(w.first_plan_s, 20.0 * somaplan::testing::time_scale());
   // The plan is a whole checked plan (docs/plan-format.md).
   const json plan = http(d.port, "GET", "/v1/plans/" + w.first_plan_id).body_json();
   EXPECT_EQ(plan["steps"].size(), 13u);

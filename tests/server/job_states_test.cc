@@ -50,7 +50,7 @@ TEST(JobStates, ADeadlineEndsBoredKeepingThePlansFound) {
   int stopped_with_plans = 0;
   for (double deadline : {0.1, 0.06, 0.15, 0.2, 0.04, 0.25}) {
     json body = kLongCube;
-    body["options"]["deadline_s"] = deadline;
+    body["options"]["deadline_s"] = deadline * somaplan::testing::time_scale();
     const auto r = post_json(s.port, "/v1/jobs", body);
     ASSERT_EQ(r.status, 202) << r.body;
     const json done = wait_for_job(s.port, r.body_json()["id"], 30);

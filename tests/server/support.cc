@@ -128,7 +128,8 @@ int raw_status(const std::string& response) {
 }
 
 bool wait_until(const std::function<bool()>& pred, double timeout_s) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  const auto until = std::chrono::steady_clock::now() +
+                     std::chrono::duration<double>(timeout_s * somaplan::testing::time_scale());
   while (std::chrono::steady_clock::now() < until) {
     if (pred()) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

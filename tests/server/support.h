@@ -18,6 +18,7 @@
 #include "somaplan/server/http_listener.h"
 #include "somaplan/server/request_handler.h"
 #include "somaplan/storage/store.h"
+#include "time_scale.h"
 
 namespace somaplan::test {
 
@@ -58,6 +59,8 @@ int raw_status(const std::string& response);
 
 // Polls GET /v1/jobs/{id} until a terminal state or timeout; returns the last job view.
 json wait_for_job(uint16_t port, const std::string& id, double timeout_s = 30);
+// Polls pred every 20 ms until it holds or timeout_s times time_scale() (time_scale.h: more
+// under the sanitizers) have passed; returns pred's last value.
 bool wait_until(const std::function<bool()>& pred, double timeout_s);
 
 // The cube (27 cells, 3x3x3) at an offset, as request cells.
