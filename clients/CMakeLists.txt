@@ -15,6 +15,9 @@ add_library(somaplan_fetch STATIC client/http.cc client/fetch.cc)
 target_include_directories(somaplan_fetch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(somaplan_fetch PUBLIC somaplan_planner somaplan_sha256 somaplan_planned_for
                                              Boost::headers Threads::Threads)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=thread")  # as server/CMakeLists.txt says why
+  target_compile_definitions(somaplan_fetch PUBLIC BOOST_ASIO_DISABLE_FENCED_BLOCK)
+endif()
 
 add_executable(somaplan-client client/main.cc)
 target_link_libraries(somaplan-client PRIVATE somaplan_link somaplan_fetch CLI11::CLI11)

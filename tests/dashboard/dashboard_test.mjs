@@ -429,7 +429,9 @@ export const tests = [
   },
   {
     name: 'the arriving part is drawn apart from the parts already placed',
-    timeoutMs: 60000,
+    // Seven steps, each rendered in software WebGL and read back as a screenshot: about 3 s a step
+    // on a quiet machine, over 8 s on a busy one (the 60 s this case had ran out there twice).
+    timeoutMs: 150000,
     async run(env) {
       const {page, daemon, shared} = env;
       assert(shared.cubeJob && shared.plan, 'needs the cube job');
