@@ -2,8 +2,8 @@
 # The test command: installs what is missing, builds once (warnings are errors), runs every test
 # in parallel; then the store, engine, server and end-to-end suites again under the sanitizer
 # presets named by SOMAPLAN_SANITIZERS, in trees that build only those suites (CMakePresets.json).
-# Default "asan" (ASan+UBSan); "asan tsan" adds ThreadSanitizer, which has not been run clean
-# yet; "0" skips them (the quick loop: `ctest --test-dir build -LE slow`).
+# Default "asan" (ASan+UBSan); "asan tsan" adds ThreadSanitizer (clean, about 18 more minutes on
+# two cores); "0" skips them (the quick loop: `ctest --test-dir build -LE slow`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 t0=$(date +%s)
