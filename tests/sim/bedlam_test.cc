@@ -5,24 +5,33 @@
 // since closing_pads.h now refuses M's plan too) and, further down, real topples.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <stdexcept>
+
 #include "sim_support.h"
 
 namespace somaplan {
 namespace {
 
-TEST(SimBedlam, PlansWithinASolutionLimitBuildTheCubeUnderThreeRobots) {
+// Bedlam's best_k best plans among its first max_solutions solutions, on one thread and with no
+// boredom, so that the plan set is the same on every machine.
+PlanResult plan_bedlam(const RobotSettings& robot, int best_k, uint64_t max_solutions) {
   const Figure* f = find_figure("bedlam");
-  ASSERT_NE(f, nullptr);
-  const Puzzle* puzzle = find_puzzle(f->puzzle);
+  const Puzzle* puzzle = f == nullptr ? nullptr : find_puzzle(f->puzzle);
+  if (puzzle == nullptr) throw std::runtime_error("no bedlam figure or puzzle");
+  PlanOptions options;
+  options.best_k = best_k;
+  options.boredom = false;
+  options.max_solutions = max_solutions;
+  options.threads = 1;
+  return plan_assembly(f->shape, puzzle->parts, default_layout(puzzle->parts), robot, options,
+                       nullptr);
+}
+
+TEST(SimBedlam, PlansWithinASolutionLimitBuildTheCubeUnderThreeRobots) {
   int runs = 0;
   for (const auto& [robot_name, robot] : testing::sim_robots()) {
-    PlanOptions options;
-    options.best_k = 12;
-    options.boredom = false;
-    options.max_solutions = 3000;
-    options.threads = 1;
-    const PlanResult planned = plan_assembly(f->shape, puzzle->parts, default_layout(puzzle->parts),
-                                             robot, options, nullptr);
+    const PlanResult planned = plan_bedlam(robot, 12, 3000);
     ASSERT_FALSE(planned.plans.empty()) << robot_name;
     for (size_t i = 0; i < planned.plans.size(); ++i) {
       const std::string what = "bedlam plan " + std::to_string(i) + ", " + robot_name;
@@ -40,16 +49,7 @@ TEST(SimBedlam, PlansWithinASolutionLimitBuildTheCubeUnderThreeRobots) {
 // by that pat, stays at its pads: F or X was left on a strip 0.075 cubit wide, its centre 0.4
 // cubit beyond it, and toppled ("F topples after the push"; planner/src/assemble/closing_pads.h).
 TEST(SimBedlam, TheBestPlansOfFortyThousandSolutionsBuild) {
-  const Figure* f = find_figure("bedlam");
-  ASSERT_NE(f, nullptr);
-  const Puzzle* puzzle = find_puzzle(f->puzzle);
-  PlanOptions options;
-  options.best_k = 60;
-  options.boredom = false;
-  options.max_solutions = 40000;
-  options.threads = 1;
-  const PlanResult planned = plan_assembly(f->shape, puzzle->parts, default_layout(puzzle->parts),
-                                           RobotSettings{}, options, nullptr);
+  const PlanResult planned = plan_bedlam(RobotSettings{}, 60, 40000);
   ASSERT_GE(planned.plans.size(), 30u);
   for (size_t i = 0; i < planned.plans.size(); ++i) {
     const sim::RunResult r = testing::simulate(planned.plans[i]);
