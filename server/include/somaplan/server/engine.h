@@ -125,10 +125,6 @@ class Engine {
   // client names who asks (the fair share; "" = not counted).
   SubmitResult submit(const PreparedJob& job, const std::string& idem_key,
                       const std::string& body_hash, const std::string& client = "");
-  SubmitResult submit(const JobSpec& spec, const std::string& idem_key,
-                      const std::string& body_hash, const std::string& client = "") {
-    return submit(prepare_job(spec), idem_key, body_hash, client);
-  }
   // The most queued jobs one client may hold: client_share of max_queued, at least 1.
   int client_queue_share() const;
   storage::CancelOutcome cancel(const std::string& id);
