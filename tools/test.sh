@@ -2,8 +2,8 @@
 # The test command: installs what is missing, builds once (warnings are errors), runs every test
 # in parallel; then the store, engine, server and end-to-end suites again under the sanitizer
 # presets named by SOMAPLAN_SANITIZERS, in trees that build only those suites (CMakePresets.json).
-# Default "asan" (ASan+UBSan); "asan tsan" adds ThreadSanitizer (clean, about 18 more minutes on
-# two cores); "0" skips them (the quick loop: `ctest --test-dir build -LE slow`).
+# Default "asan tsan" (ASan+UBSan, then ThreadSanitizer: about 6 and 18 minutes on two cores);
+# "asan" alone skips the slower TSan; "0" skips both (the quick loop: `ctest --test-dir build -LE slow`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 t0=$(date +%s)
@@ -12,7 +12,7 @@ bash tools/build.sh -DCMAKE_COMPILE_WARNING_AS_ERROR=ON
 export SOMAPLAN_SLOW_TESTS=1
 ctest --test-dir build -j"$(nproc)" --output-on-failure --timeout 900
 echo "test.sh: build and tests in $(( $(date +%s) - t0 )) s"
-sanitizers=${SOMAPLAN_SANITIZERS:-asan}
+sanitizers=${SOMAPLAN_SANITIZERS:-asan tsan}
 if [ "$sanitizers" != 0 ]; then
   launcher=()
   command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
