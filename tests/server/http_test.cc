@@ -7,11 +7,11 @@
 #include <set>
 #include <thread>
 
+#include "somaplan/api/sha256.h"
 #include "somaplan/check/check.h"
 #include "somaplan/input/io.h"
 #include "somaplan/input/library.h"
 #include "somaplan/plan/plan_json.h"
-#include "somaplan/api/sha256.h"
 #include "somaplan/solve/solver.h"
 #include "support.h"
 
@@ -161,6 +161,15 @@ TEST(Http, AJobWithoutAPlanSaysWhy) {
   const json good = wait_for_job(s.port, ok.body_json()["id"]);
   ASSERT_EQ(good["state"], "succeeded");
   EXPECT_GT(good["outcome"]["failures"].value("none", 0u), 0u);
+  // The planner's readings stricter than RULES.md (docs/assembly-planner.md) say how many
+  // solutions legal by the rules alone each refused: the cube's settled push refuses most.
+  const json& stricter = good["outcome"]["stricter_refused"];
+  ASSERT_TRUE(stricter.is_object()) << good["outcome"].dump();
+  for (const char* reading : {"padded_conflict", "unsettled_push", "unstable_closing"})
+    EXPECT_TRUE(stricter.contains(reading) && stricter[reading].is_number_unsigned())
+        << reading << " in " << stricter.dump();
+  EXPECT_GT(stricter.value("unsettled_push", 0u) + stricter.value("padded_conflict", 0u), 0u)
+      << stricter.dump();
   // With no regrasp allowed, every solution needs an orientation the parts cannot reach.
   auto none =
       post_json(s.port, "/v1/jobs", {{"figure", "cube"}, {"robot", {{"max_manipulations", 0}}}});

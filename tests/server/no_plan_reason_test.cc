@@ -2,6 +2,7 @@
 // docs/api.md shows), and every job without a plan says why in words as well as counters.
 #include <gtest/gtest.h>
 
+#include "somaplan/api/views.h"
 #include "somaplan/geometry/geometry.h"
 #include "somaplan/input/library.h"
 #include "support.h"
@@ -62,6 +63,28 @@ TEST(NoPlanReason, EachNoPlanSaysWhyInWords) {
   // A job with its plan has no reason to give.
   const auto ok = post_json(s.port, "/v1/jobs", {{"figure", "cube"}});
   EXPECT_EQ(reason_of(wait_for_job(s.port, ok.body_json()["id"])), "");
+}
+
+TEST(NoPlanReason, SolutionsTheStricterReadingsRefusedAreNamedWithTheirCounts) {
+  // A no-plan outcome where the rules' stages left 3 solutions assemblable and the planner's
+  // readings stricter than RULES.md refused them all (counted in failures as well, pad_cycle).
+  const json outcome = {{"solutions_examined", 10},
+                        {"failures", {{"finger_clearance", 7}, {"pad_cycle", 1}, {"support", 2}}},
+                        {"stricter_refused",
+                         {{"padded_conflict", 1}, {"unsettled_push", 1}, {"unstable_closing", 1}}}};
+  const std::string why = api::no_plan_reason(outcome);
+  EXPECT_NE(why.find("3 solutions legal by RULES.md alone were refused by the planner's stricter "
+                     "readings (padded_conflict 1, unsettled_push 1, unstable_closing 1)"),
+            std::string::npos)
+      << why;
+  // Without such refusals the words do not mention them.
+  json plain = outcome;
+  plain["stricter_refused"] = {
+      {"padded_conflict", 0}, {"unsettled_push", 0}, {"unstable_closing", 0}};
+  EXPECT_EQ(api::no_plan_reason(plain).find("stricter"), std::string::npos)
+      << api::no_plan_reason(plain);
+  plain.erase("stricter_refused");
+  EXPECT_EQ(api::no_plan_reason(plain).find("stricter"), std::string::npos);
 }
 
 }  // namespace
