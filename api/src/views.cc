@@ -127,6 +127,17 @@ uint64_t count_of(const json& o, const char* key) {
                                                                          : 0;
 }
 
+// The sum of the counters `keys` of `o`, and "key n, key n" for those that are non-zero.
+uint64_t tally(const json& o, const std::vector<const char*>& keys, std::string* counts) {
+  uint64_t n = 0;
+  for (const char* key : keys)
+    if (const uint64_t k = count_of(o, key)) {
+      n += k;
+      *counts += (counts->empty() ? "" : ", ") + std::string(key) + " " + std::to_string(k);
+    }
+  return n;
+}
+
 }  // namespace
 
 std::string no_plan_reason(const json& outcome) {
@@ -158,13 +169,8 @@ std::string no_plan_reason(const json& outcome) {
   std::string out = "of " + std::to_string(examined) + " solutions examined: ";
   bool first = true;
   for (const Group& g : kGroups) {
-    uint64_t n = 0;
     std::string counts;
-    for (const char* c : g.counters)
-      if (const uint64_t k = count_of(failures, c)) {
-        n += k;
-        counts += (counts.empty() ? "" : ", ") + std::string(c) + " " + std::to_string(k);
-      }
+    const uint64_t n = tally(failures, g.counters, &counts);
     if (!n) continue;
     out += (first ? "" : "; ") +
            (n == examined ? std::string("for every solution, ")
@@ -173,6 +179,16 @@ std::string no_plan_reason(const json& outcome) {
     first = false;
   }
   if (first) out += "none was refuted by a rule (the search stopped)";
+  // Refusals by the planner's readings stricter than RULES.md are in the counts above too; say
+  // so, since the rules alone would have given those solutions a plan.
+  const json stricter = outcome.contains("stricter_refused") ? outcome["stricter_refused"] : json();
+  std::string counts;
+  const uint64_t refused =
+      tally(stricter, {"padded_conflict", "unsettled_push", "unstable_closing"}, &counts);
+  if (refused)
+    out += "; " + std::to_string(refused) +
+           " solutions legal by RULES.md alone were refused by the planner's stricter readings (" +
+           counts + ")";
   return out;
 }
 

@@ -55,6 +55,12 @@ json outcome_json(const PlanResult& r) {
           // Placements whose orientation no regrasp reaches, dropped before solving: when this
           // removes every solution, solutions_examined is 0 and this is the reason.
           {"placements_unreachable", r.placements_removed},
+          // Solutions legal by RULES.md alone that the planner's stricter readings refused
+          // (docs/assembly-planner.md), each also counted in failures by the rule it then fails.
+          {"stricter_refused",
+           {{"padded_conflict", r.padded_conflict},
+            {"unsettled_push", r.unsettled_push},
+            {"unstable_closing", r.unstable_closing}}},
           {"planning_s", r.seconds}};
 }
 
