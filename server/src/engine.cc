@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <future>
 #include <optional>
@@ -38,7 +39,8 @@ double unix_now() {
 
 namespace {
 
-constexpr int kWorkerNice = 10;  // nice value of the planning threads (the rest run at 0)
+// The planning threads run this much nicer than the daemon's own threads (never past 19).
+constexpr int kWorkerNiceIncrement = 10;
 
 // What the planner found out, kept with the job so that a job without a plan says why.
 json outcome_json(const PlanResult& r) {
@@ -412,7 +414,12 @@ void Engine::worker_loop(int index) {
   const std::string owner = worker_owner(index);
   // Planning yields the CPU to the I/O and handler threads (Linux: a thread's own nice value):
   // with every worker planning, a probe or a status read is still answered at once.
-  if (setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), kWorkerNice) != 0)
+  // Relative to the daemon's value: a daemon started nicer than 0 keeps its planners below
+  // its HTTP threads. getpriority may return -1 as a value, so errno says whether it failed.
+  const auto tid = static_cast<id_t>(gettid());
+  errno = 0;
+  const int own = getpriority(PRIO_PROCESS, tid);
+  if (errno != 0 || setpriority(PRIO_PROCESS, tid, std::min(19, own + kWorkerNiceIncrement)) != 0)
     spdlog::debug("{}: cannot lower its priority", owner);
   while (!stopping_) {
     // Read the wake-up count before looking at the queue: a job submitted after the look

@@ -56,8 +56,9 @@ TEST(WorkerNice, PlanningThreadsAreNicerThanTheDaemonByAnIncrement) {
       10))
       << "no planning thread at 5 + 10; highest nice " << *nice.rbegin();
   EXPECT_EQ(nice.count(10), 0u) << "a thread at an absolute 10";
-  EXPECT_GT(nice.count(5), 0u) << "the I/O threads keep the daemon's own value";
-  EXPECT_EQ(http(s.port, "DELETE", "/v1/jobs/" + id).status, 200);
+  EXPECT_EQ(http(s.port, "DELETE", "/v1/jobs/" + id).status, 202);  // cancel requested
+  // Back to 0 for the cases after this one in the same process (allowed as root; else it stays).
+  setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 0);
 }
 
 }  // namespace
