@@ -31,11 +31,16 @@ RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
          -DSOMAPLAN_GIT_REVISION=${GIT_REVISION} \
     && cmake --build /build ${JOBS:+--parallel $JOBS} --target somaplan-daemon somaplan \
     && mkdir -p /opt/somaplan/bin /opt/somaplan/share/somaplan \
-    && cp /build/bin/somaplan-daemon /build/bin/somaplan /opt/somaplan/bin/ \
-    && if [ "${DASHBOARD}" != OFF ]; then \
-         cmake --build /build ${JOBS:+--parallel $JOBS} --target dashboard \
-         && cp -r /build/dashboard /opt/somaplan/share/somaplan/dashboard; \
-       fi
+    && cp /build/bin/somaplan-daemon /build/bin/somaplan /opt/somaplan/bin/
+# The page in its own step, so that a failed npm fetch does not redo the compile above.
+# Behind a TLS-inspecting proxy npm needs the site's CA: mount a bundle for the build and name it
+# here (tools/image-test.sh does so when the host sets NODE_EXTRA_CA_CERTS). It is a build
+# argument of this stage only: nothing of it reaches the image.
+ARG NODE_EXTRA_CA_CERTS=
+RUN if [ "${DASHBOARD}" != OFF ]; then \
+      cmake --build /build ${JOBS:+--parallel $JOBS} --target dashboard \
+      && cp -r /build/dashboard /opt/somaplan/share/somaplan/dashboard; \
+    fi
 
 # Run stage: only the run-time libraries (spdlog is a shared library on Debian; fmt with it).
 FROM ${RUN_BASE}
