@@ -86,5 +86,18 @@ TEST(CheckCli, MalformedPlanIsAnInputError) {
   EXPECT_EQ(r.status, 2) << r.out;
 }
 
+// A file that cannot be read, a folder among them (it opens on Linux and reads as nothing),
+// is said to be unreadable, naming it, not reported as a JSON syntax error.
+TEST(CheckCli, UnreadablePlanFileIsNamed) {
+  const std::string absent = ::testing::TempDir() + "/no-such-plan.json";
+  CliRun r = run(absent);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(absent + ": cannot read the plan file"), std::string::npos) << r.out;
+  const std::string folder = ::testing::TempDir();
+  r = run(folder);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find(folder + ": cannot read the plan file"), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace somaplan
