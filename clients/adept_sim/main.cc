@@ -7,10 +7,8 @@
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
-#include <optional>
 #include <string>
 #include <thread>
-#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -47,13 +45,6 @@ struct Options {
   std::string puzzle = "soma";
   std::string layout_file, robot_file, locations_file;
 };
-
-// The whole file, or standard input for "-".
-std::string read_text(const std::string& path) {
-  std::optional<std::string> text = somaplan::read_text_or_stdin(path);
-  if (!text) throw somaplan::InputError("unreadable", path, "cannot read the file");
-  return std::move(*text);
-}
 
 // Every option, declared once: CLI11 parses "--opt value" and "--opt=value" and writes the help.
 void declare_options(CLI::App& app, Options& o) {
@@ -162,7 +153,7 @@ int main(int argc, char** argv) {
   sim::ProgramStore store;
   for (const std::string& file : options.load) {
     try {
-      for (const auto& p : somaplan::link::parse_module(read_text(file)))
+      for (const auto& p : somaplan::link::parse_module(somaplan::read_text_or_throw(file)))
         store.put({p.name, p.params, p.body});
     } catch (const somaplan::InputError& e) {
       std::fprintf(stderr, "adept-sim: %s: %s\n", file.c_str(), e.what());
@@ -179,15 +170,16 @@ int main(int argc, char** argv) {
       throw somaplan::InputError("unknown_puzzle", "--puzzle",
                                  "no shipped puzzle named '" + options.puzzle + "'");
     cell.parts = puzzle->parts;
-    cell.layout =
-        options.layout_file.empty()
-            ? somaplan::default_layout(cell.parts)
-            : somaplan::layout_from_json(nlohmann::json::parse(read_text(options.layout_file)));
+    cell.layout = options.layout_file.empty()
+                      ? somaplan::default_layout(cell.parts)
+                      : somaplan::layout_from_json(nlohmann::json::parse(
+                            somaplan::read_text_or_throw(options.layout_file)));
     somaplan::validate_layout(cell.layout, cell.parts);
     if (!options.robot_file.empty())
-      cell.robot = somaplan::robot_from_json(nlohmann::json::parse(read_text(options.robot_file)));
+      cell.robot = somaplan::robot_from_json(
+          nlohmann::json::parse(somaplan::read_text_or_throw(options.robot_file)));
     if (!options.locations_file.empty()) {
-      cell.locations_text = read_text(options.locations_file);
+      cell.locations_text = somaplan::read_text_or_throw(options.locations_file);
       cell.locations_file = options.locations_file;
     }
   } catch (const std::exception& e) {

@@ -8,9 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <optional>
 #include <string>
-#include <utility>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -50,15 +48,10 @@ struct Options {
   somaplan::api::PlanFilter cell;
 };
 
-std::string read_file(const std::string& path) {
-  std::optional<std::string> text = somaplan::read_text_or_stdin(path);
-  if (!text) throw somaplan::InputError("unreadable", path, "cannot read the file");
-  return std::move(*text);
-}
-
 // --robot FILE: the robot settings' hash (planned_for.h), as the daemon lists it per plan.
 std::string robot_hash_of_file(const std::string& option, const std::string& path) {
-  const nlohmann::json j = nlohmann::json::parse(read_file(path), nullptr, false);
+  const nlohmann::json j =
+      nlohmann::json::parse(somaplan::read_text_or_throw(path), nullptr, false);
   if (!j.is_object())
     throw somaplan::InputError("bad_option", option, path + " is not a JSON object");
   try {
@@ -233,7 +226,7 @@ int run(const Options& o) {
   std::string module_text;
   auto note_fn = [&](const std::string& m) { note(o, m); };
   if (!o.file.empty()) {
-    module_text = read_file(o.file);
+    module_text = somaplan::read_text_or_throw(o.file);
   } else {
     cl::FetchRequest req;
     req.server = cl::parse_server_url(o.server);

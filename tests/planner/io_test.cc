@@ -397,5 +397,17 @@ TEST(ReadText, MissingFileOrDirectoryIsNullopt) {
   EXPECT_EQ(read_text_or_stdin(""), std::nullopt);
 }
 
+TEST(ReadText, OrThrowGivesTheBytesOrAnErrorNamingTheFile) {
+  const TempDir dir;
+  const std::string path = (dir.path / "plan.json").string();
+  std::ofstream(path, std::ios::binary) << "[]";
+  EXPECT_EQ(read_text_or_throw(path), "[]");
+  const std::string absent = (dir.path / "absent.json").string();
+  expect_error([&] { read_text_or_throw(absent, "the plan file"); }, "unreadable", absent,
+               "cannot read the plan file");
+  const std::string folder = dir.path.string();
+  expect_error([&] { read_text_or_throw(folder); }, "unreadable", folder, "cannot read the file");
+}
+
 }  // namespace
 }  // namespace somaplan

@@ -6,6 +6,9 @@
 #include <iostream>
 #include <sstream>
 #include <system_error>
+#include <utility>
+
+#include "somaplan/core/errors.h"
 
 namespace somaplan {
 
@@ -27,6 +30,12 @@ std::optional<std::string> read_text_or_stdin(const std::string& path,
   if (!in) return std::nullopt;
   s << in.rdbuf();
   return s.str();
+}
+
+std::string read_text_or_throw(const std::string& path, const std::string& what) {
+  std::optional<std::string> text = read_text_or_stdin(path);
+  if (!text) throw InputError("unreadable", path, "cannot read " + what);
+  return std::move(*text);
 }
 
 }  // namespace somaplan
