@@ -2,10 +2,8 @@
 // Exit 0 and "OK" when every rule holds; exit 1 and the first broken rule otherwise; exit 2 for a
 // file that cannot be read or is not a plan (plan_json.h says which field).
 #include <cstdio>
-#include <fstream>
-#include <iostream>
 #include <memory>
-#include <sstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +12,7 @@
 #include "commands.h"
 #include "somaplan/check/check.h"
 #include "somaplan/core/errors.h"
+#include "somaplan/input/read_text.h"
 #include "somaplan/plan/plan_json.h"
 
 namespace {
@@ -26,18 +25,7 @@ struct CheckOptions {
 };
 
 nlohmann::json read_json(const std::string& path) {
-  std::string text;
-  if (path == "-") {
-    std::ostringstream s;
-    s << std::cin.rdbuf();
-    text = s.str();
-  } else {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw somaplan::InputError("unreadable", path, "cannot open the plan file");
-    std::ostringstream s;
-    s << in.rdbuf();
-    text = s.str();
-  }
+  const std::string text = read_text_or_throw(path, "the plan file");
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {

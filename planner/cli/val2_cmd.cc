@@ -5,7 +5,6 @@
 #include <cctype>
 #include <cstdio>
 #include <memory>
-#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -45,10 +44,9 @@ int run_val2(const Val2CommandOptions& o) {
                      "(at most 15), got '" +
                          options.program + "'");
   nlohmann::json j;
-  const std::optional<std::string> text = read_text_or_stdin(path);
-  if (!text) throw InputError("unreadable", path, "cannot open the plan file");
+  const std::string text = read_text_or_throw(path, "the plan file");
   try {
-    j = nlohmann::json::parse(*text);
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError("bad_json", path, e.what());
   }
