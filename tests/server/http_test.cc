@@ -7,11 +7,11 @@
 #include <set>
 #include <thread>
 
+#include "somaplan/api/sha256.h"
 #include "somaplan/check/check.h"
 #include "somaplan/input/io.h"
 #include "somaplan/input/library.h"
 #include "somaplan/plan/plan_json.h"
-#include "somaplan/api/sha256.h"
 #include "somaplan/solve/solver.h"
 #include "support.h"
 
@@ -296,6 +296,7 @@ TEST(Http, ConcurrentSubmissionsFromEightThreads) {
   constexpr int kThreads = 8, kJobs = 3;
   std::vector<std::vector<std::string>> ids(kThreads);
   std::vector<std::thread> threads;
+  threads.reserve(kThreads);
   for (int t = 0; t < kThreads; ++t)
     threads.emplace_back([&, t] {
       for (int i = 0; i < kJobs; ++i) {

@@ -120,7 +120,7 @@ std::string submit_and_wait(uint16_t port, const json& body,
                             const std::string& state = "succeeded") {
   auto r = post_json(port, "/v1/jobs", body);
   EXPECT_TRUE(r.status == 202 || r.status == 200) << r.body;
-  const std::string id = r.body_json().value("id", "");
+  std::string id = r.body_json().value("id", "");
   EXPECT_EQ(wait_for_job(port, id, 60)["state"], state) << id;
   return id;
 }

@@ -37,7 +37,7 @@ const Files& files() {
 }
 
 std::string write(const std::string& name, const std::string& text) {
-  const std::string path = files().dir + "/" + name;
+  std::string path = files().dir + "/" + name;
   std::ofstream(path) << text;
   return path;
 }

@@ -17,7 +17,7 @@ bool same_name(std::string_view a, std::string_view b) {
          });
 }
 
-Part part(std::string name, Cells cells) {
+Part part(std::string name, const Cells& cells) {
   return {std::move(name), normalize(cells)};
 }
 
