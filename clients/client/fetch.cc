@@ -211,7 +211,7 @@ std::string plan_of_shape(const FetchRequest& req,
   const json* best = nullptr;
   for (const json& p : plans)
     if (!best || p.value("rank", 0) < best->value("rank", 0)) best = &p;
-  const std::string id = id_of(*best);
+  std::string id = id_of(*best);
   if (id.empty())
     throw FetchError("the daemon listed a plan of shape " + req.id + " without an id");
   if (note)

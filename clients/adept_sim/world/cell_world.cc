@@ -59,7 +59,8 @@ std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> p) {
 bool strictly_inside(const std::vector<Eigen::Vector2d>& h, const Eigen::Vector2d& q) {
   if (h.size() < 3) return false;
   for (size_t i = 0; i < h.size(); ++i) {
-    const Eigen::Vector2d a = h[i], b = h[(i + 1) % h.size()];
+    const Eigen::Vector2d& a = h[i];
+    const Eigen::Vector2d& b = h[(i + 1) % h.size()];
     const double c = (b - a).x() * (q - a).y() - (b - a).y() * (q - a).x();
     if (c <= 1e-6 * (b - a).norm()) return false;
   }
@@ -473,6 +474,7 @@ double CellWorld::settle(int i, bool* stable) {
   const PartState& p = parts_[i];
   const int n = static_cast<int>(p.centres.size());
   std::vector<Aabb> boxes;
+  boxes.reserve(n);
   for (int k = 0; k < n; ++k) boxes.push_back(cubie_box(i, k));
   // For each cubie, the highest support top not above its bottom (beyond kRestMm).
   std::vector<double> gap(n, kInf);
