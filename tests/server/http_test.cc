@@ -305,6 +305,7 @@ TEST(Http, ConcurrentSubmissionsFromEightThreads) {
   constexpr int kThreads = 8, kJobs = 3;
   std::vector<std::vector<std::string>> ids(kThreads);
   std::vector<std::thread> threads;
+  threads.reserve(kThreads);
   for (int t = 0; t < kThreads; ++t)
     threads.emplace_back([&, t] {
       for (int i = 0; i < kJobs; ++i) {
