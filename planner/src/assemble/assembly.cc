@@ -365,12 +365,19 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
     Pads pads = pad_offsets(m.touch_x, m.touch_y);
     // Counted here and added to result under the lock below: the sink runs on several threads.
     uint64_t padded_conflict = 0, unsettled_push = 0;
-    if (options.padded_clearance && add_padded_conflicts(s, pads, robot.pad_cubits, &model) > 0) {
+    // Early verdict (most of Bedlam's solutions): the stricter stages below only ever block more
+    // grasps or drop push options, so they can lower an entry that passes 4.2 no further than
+    // kFailsFingers; a verdict already at or below that is final, and the stages are skipped.
+    const bool verdict_final = v.with_push <= kFailsFingers;
+    const uint64_t stages_skipped =
+        verdict_final && (options.padded_clearance || options.settled_push);
+    if (!verdict_final && options.padded_clearance &&
+        add_padded_conflicts(s, pads, robot.pad_cubits, &model) > 0) {
       const bool by_rules = v.with_push > kGraspable;
       v = verdict(m, robot.max_manipulations, robot.allow_last_push, &os);
       padded_conflict = by_rules && v.with_push <= kGraspable;
     }
-    if (options.settled_push &&
+    if (!verdict_final && options.settled_push &&
         drop_unsettled_pushes(target, s, pads, robot.pad_cubits, &model) > 0) {
       const bool by_rules = v.with_push > kGraspable;
       v = verdict(m, robot.max_manipulations, robot.allow_last_push, &os);
@@ -439,6 +446,7 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
       result.padded_conflict += padded_conflict;
       result.unsettled_push += unsettled_push;
       result.unstable_closing += unstable_closing;
+      result.strict_stages_skipped += stages_skipped;
       if (!rejection.empty()) result.last_rejection = rejection;
       ++result.failures[static_cast<int>(f)];
       result.ordering_seconds += (now_ns() - sink_start) * 1e-9;

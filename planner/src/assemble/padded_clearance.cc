@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <map>
 #include <utility>
 #include <vector>
 
@@ -25,16 +24,53 @@ double overlap(double a0, double b0) {  // of [a0, a0 + 1] and [b0, b0 + 1]; < 0
   return std::min(a0, b0) + 1 - std::max(a0, b0);
 }
 
+// Every cubie by column, where it stands: a flat grid of columns over the solution's bounding
+// box, each column's cubies contiguous in standing_ (a std::map of columns, built for every
+// solution, was most of Bedlam's plan search).
+class Columns {
+ public:
+  Columns(const Solution& s, const Pads& pads, double pad_cubits) {
+    bool first = true;
+    for (const PlacedPart& p : s.parts)
+      for (const Cell& c : p.cells) {
+        if (first) lo_x_ = hi_x_ = c.x, lo_y_ = hi_y_ = c.y, first = false;
+        lo_x_ = std::min(lo_x_, c.x), hi_x_ = std::max(hi_x_, c.x);
+        lo_y_ = std::min(lo_y_, c.y), hi_y_ = std::max(hi_y_, c.y);
+      }
+    nx_ = hi_x_ - lo_x_ + 1;
+    start_.assign(static_cast<size_t>(nx_) * (hi_y_ - lo_y_ + 1) + 1, 0);
+    for (const PlacedPart& p : s.parts)
+      for (const Cell& c : p.cells) ++start_[index(c.x, c.y) + 1];
+    for (size_t i = 1; i < start_.size(); ++i) start_[i] += start_[i - 1];
+    standing_.resize(start_.back());
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (size_t q = 0; q < s.parts.size(); ++q)
+      for (const Cell& c : s.parts[q].cells)
+        standing_[fill[index(c.x, c.y)]++] = {static_cast<int>(q), c.z,
+                                              c.x + pads.x[q] * pad_cubits,
+                                              c.y + pads.y[q] * pad_cubits};
+  }
+  // The cubies of column (x, y); empty outside the grid.
+  std::pair<const Standing*, const Standing*> at(int x, int y) const {
+    if (x < lo_x_ || x > hi_x_ || y < lo_y_ || y > hi_y_) return {nullptr, nullptr};
+    const size_t i = index(x, y);
+    return {standing_.data() + start_[i], standing_.data() + start_[i + 1]};
+  }
+
+ private:
+  size_t index(int x, int y) const {
+    return static_cast<size_t>(y - lo_y_) * nx_ + (x - lo_x_);
+  }
+  int lo_x_ = 0, hi_x_ = 0, lo_y_ = 0, hi_y_ = 0, nx_ = 1;
+  std::vector<int> start_;
+  std::vector<Standing> standing_;
+};
+
 }  // namespace
 
 int add_padded_conflicts(const Solution& s, const Pads& pads, double pad_cubits, SolutionModel* m) {
   if (pads.cycle) return 0;  // not assemblable anyway
-  // Every cubie by column, where it stands.
-  std::map<std::pair<int, int>, std::vector<Standing>> columns;
-  for (size_t q = 0; q < s.parts.size(); ++q)
-    for (const Cell& c : s.parts[q].cells)
-      columns[{c.x, c.y}].push_back(
-          {static_cast<int>(q), c.z, c.x + pads.x[q] * pad_cubits, c.y + pads.y[q] * pad_cubits});
+  const Columns columns(s, pads, pad_cubits);
   // The parts a square of part p at cell c (moved by p's pads) conflicts with. across: the axis
   // along which a finger cell's overlap counts (0 x, 1 y), or -1 for a cubie (both count).
   auto conflicts = [&](int p, Cell c, int across) {
@@ -42,9 +78,9 @@ int add_padded_conflicts(const Solution& s, const Pads& pads, double pad_cubits,
     PartMask mask = 0;
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy) {
-        auto it = columns.find({c.x + dx, c.y + dy});
-        if (it == columns.end()) continue;
-        for (const Standing& e : it->second) {
+        const auto [begin, end] = columns.at(c.x + dx, c.y + dy);
+        for (const Standing* it = begin; it != end; ++it) {
+          const Standing& e = *it;
           if (e.part == p || e.z < c.z) continue;
           const double ox = overlap(x0, e.x0), oy = overlap(y0, e.y0);
           bool hit;
@@ -63,13 +99,16 @@ int add_padded_conflicts(const Solution& s, const Pads& pads, double pad_cubits,
   for (int p = 0; p < m->n; ++p) {
     const Cells& f = s.parts[p].cells;
     PartEntry& e = m->parts[p];
-    // The part's own cubies where they are put down, by shift (0 straight; else the push's).
-    std::map<std::pair<int, int>, PartMask> cubies;
+    // The part's own cubies where they are put down, by shift (0 straight; else the push's,
+    // one cell along x or y): computed on first use.
+    PartMask cubies[5] = {};
+    bool known[5] = {};
     auto cubie_conflicts = [&](Cell shift) {
-      auto [it, fresh] = cubies.try_emplace({shift.x, shift.y}, 0);
-      if (fresh)
-        for (const Cell& c : f) it->second |= conflicts(p, c + shift, -1);
-      return it->second;
+      const int k = shift.x != 0 ? 1 + (shift.x > 0) : shift.y != 0 ? 3 + (shift.y > 0) : 0;
+      if (!known[k])
+        for (const Cell& c : f) cubies[k] |= conflicts(p, c + shift, -1);
+      known[k] = true;
+      return cubies[k];
     };
     auto add = [&](PutOption& o, Cell shift) {
       const Cell ax = o.grasp.axis == FingerAxis::x ? Cell{1, 0, 0} : Cell{0, 1, 0};

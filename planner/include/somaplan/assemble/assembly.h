@@ -176,6 +176,11 @@ struct PlanResult {
   // Solutions assemblable (after the two above) but refused under PlanOptions::stable_pad_closing
   // (counted in failures as pad_cycle: pads that cannot be closed).
   uint64_t unstable_closing = 0;
+  // Solutions whose verdict by RULES.md alone is already finger_clearance or worse: the stricter
+  // stages above (padded clearance, settled push, closing) are skipped for them, since they can
+  // only block more grasps and so leave such a verdict where it is (counted in failures as by
+  // that verdict, exactly as if they had run).
+  uint64_t strict_stages_skipped = 0;
   std::string last_rejection;
 };
 
