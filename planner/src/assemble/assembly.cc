@@ -145,12 +145,13 @@ uint64_t placements_removed(const Job& job) {
   return removed;
 }
 
-Failure classify(const Verdict& v, bool pad_cycle) {
-  if (v.with_push <= kFailsPath) return Failure::path;
-  if (v.with_push == kFailsSupport) return Failure::support;
-  if (v.with_push == kFailsFingers) return Failure::finger_clearance;
-  if (v.with_push == kFailsGripper) return Failure::gripper_clearance;
-  if (v.with_push == kGraspable) return Failure::regrasp_impossible;
+// From verdict's with_push level (Verdict::with_push, or verdict_with_push).
+Failure classify(int with_push, bool pad_cycle) {
+  if (with_push <= kFailsPath) return Failure::path;
+  if (with_push == kFailsSupport) return Failure::support;
+  if (with_push == kFailsFingers) return Failure::finger_clearance;
+  if (with_push == kFailsGripper) return Failure::gripper_clearance;
+  if (with_push == kGraspable) return Failure::regrasp_impossible;
   if (pad_cycle) return Failure::pad_cycle;
   return Failure::none;
 }
@@ -361,29 +362,34 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
     build_model(target, parts, s, job.regrasp, &model);
     const SolutionModel& m = model;
     OrderStats os;
-    Verdict v = verdict(m, robot.max_manipulations, robot.allow_last_push, &os);
-    Pads pads = pad_offsets(m.touch_x, m.touch_y);
+    // The planner classifies by the level with the push alone (verdict's no_push is the census's).
+    auto judge = [&] {
+      return verdict_with_push(m, robot.max_manipulations, robot.allow_last_push, &os);
+    };
+    int level = judge();
     // Counted here and added to result under the lock below: the sink runs on several threads.
     uint64_t padded_conflict = 0, unsettled_push = 0;
     // Early verdict (most of Bedlam's solutions): the stricter stages below only ever block more
     // grasps or drop push options, so they can lower an entry that passes 4.2 no further than
     // kFailsFingers; a verdict already at or below that is final, and the stages are skipped.
-    const bool verdict_final = v.with_push <= kFailsFingers;
+    // So are the pads: classify looks at a pad cycle only for an assemblable verdict.
+    const bool verdict_final = level <= kFailsFingers;
     const uint64_t stages_skipped =
         verdict_final && (options.padded_clearance || options.settled_push);
+    const Pads pads = verdict_final ? Pads{} : pad_offsets(m.touch_x, m.touch_y);
     if (!verdict_final && options.padded_clearance &&
         add_padded_conflicts(s, pads, robot.pad_cubits, &model) > 0) {
-      const bool by_rules = v.with_push > kGraspable;
-      v = verdict(m, robot.max_manipulations, robot.allow_last_push, &os);
-      padded_conflict = by_rules && v.with_push <= kGraspable;
+      const bool by_rules = level > kGraspable;
+      level = judge();
+      padded_conflict = by_rules && level <= kGraspable;
     }
     if (!verdict_final && options.settled_push &&
         drop_unsettled_pushes(target, s, pads, robot.pad_cubits, &model) > 0) {
-      const bool by_rules = v.with_push > kGraspable;
-      v = verdict(m, robot.max_manipulations, robot.allow_last_push, &os);
-      unsettled_push = by_rules && v.with_push <= kGraspable;
+      const bool by_rules = level > kGraspable;
+      level = judge();
+      unsettled_push = by_rules && level <= kGraspable;
     }
-    Failure f = classify(v, pads.cycle);
+    Failure f = classify(level, pads.cycle);
     // Stricter than RULES.md 6-7 (closing_pads.h): assemblable, but a part can topple while the
     // final pats close the pads. Counted with the pads that cannot be used (pad_cycle).
     uint64_t unstable_closing = 0;
@@ -554,7 +560,7 @@ Census census(const Shape& target, const PartSet& parts, const Layout& layout,
     Verdict settled = v;
     if (drop_unsettled_pushes(target, s, pads, robot.pad_cubits, &model) > 0)
       settled = verdict(m, M, robot.allow_last_push, &local);
-    const Failure f = classify(v, pads.cycle);
+    const Failure f = classify(v.with_push, pads.cycle);
     std::lock_guard<std::mutex> lock(totals);
     ++c.fixed_solutions;
     if (control) control->solutions_examined.store(c.fixed_solutions);

@@ -33,7 +33,15 @@ bool pads_close_stably(const Shape& target, const Solution& s, const Pads& pads,
     }
     if (near.size() > 12) continue;  // cannot happen with pentacubes; keep the work bounded
     for (int axis = 0; axis < 2; ++axis) {
-      for (uint32_t closed = 0; closed < (1u << near.size()); ++closed) {
+      // Closing a part with no pad along the axis moves nothing: only the parts with one make
+      // different combinations (movable[j] is the index in near of the j-th such part).
+      std::vector<size_t> movable;
+      for (size_t k = 0; k < near.size(); ++k)
+        if ((axis == 0 ? pads.x[near[k]] : pads.y[near[k]]) != 0) movable.push_back(k);
+      for (uint32_t subset = 0; subset < (1u << movable.size()); ++subset) {
+        uint32_t closed = 0;  // bit k: near[k] closed
+        for (size_t j = 0; j < movable.size(); ++j)
+          if ((subset >> j) & 1u) closed |= 1u << movable[j];
         auto offset = [&](size_t k, int along) {
           const int q = near[k];
           const int pad = along == 0 ? pads.x[q] : pads.y[q];

@@ -359,6 +359,72 @@ Verdict verdict(const SolutionModel& m, int max_m, bool allow_push, OrderStats* 
   return v;
 }
 
+namespace {
+
+// Whether some order has every entry at level >= threshold (below kGraspable, where only the
+// rules' pass or fail matters, not the cost): depth-first, stopping at the first such order,
+// with refuted states memoized and the dead-part rule of that threshold (4.1 at any; 4.3 too at
+// kFailsGripper, every straight grasp's fingers blocked and no push that could be free).
+bool order_exists(const SolutionModel& m, int max_m, bool allow_push, int threshold,
+                  OrderStats* st) {
+  StateMap<uint8_t> refuted(m.n, 0);
+  // Whether p could come last by a push whose fingers are free (the gripper and cost ignored).
+  std::vector<bool> push_free(m.n, false);
+  for (int p = 0; p < m.n && allow_push; ++p) {
+    const PartMask others = m.all & ~bit(p);
+    for (const PutOption& o : m.parts[p].push)
+      push_free[p] = push_free[p] || !(o.fingers & others);
+  }
+  auto dead = [&](PartMask s) {
+    for (int p = 0; p < m.n; ++p) {
+      if (s & bit(p)) continue;
+      const PartEntry& e = m.parts[p];
+      if (e.above & s) return true;
+      if (threshold < kFailsGripper || push_free[p]) continue;
+      bool open = false;
+      for (const PutOption& o : e.straight) open = open || !(o.fingers & s);
+      if (!open) return true;
+    }
+    return false;
+  };
+  auto dfs = [&](auto& self, PartMask s, int depth) -> bool {
+    if (s == m.all) return true;
+    if (refuted.get(s)) {
+      ++st->memo_hits;
+      return false;
+    }
+    ++st->states;
+    if (dead(s)) {
+      ++st->dead_part_prunes;
+      refuted.put(s, 1);
+      return false;
+    }
+    const bool last = depth == m.n - 1;
+    for (int p = 0; p < m.n; ++p) {
+      if (s & bit(p)) continue;
+      ++st->entries_tried;
+      if (try_entry(m.parts[p], s, last && allow_push, max_m, st).level >= threshold &&
+          self(self, s | bit(p), depth + 1))
+        return true;
+    }
+    refuted.put(s, 1);
+    return false;
+  };
+  return dfs(dfs, 0, 0);
+}
+
+}  // namespace
+
+int verdict_with_push(const SolutionModel& m, int max_m, bool allow_push, OrderStats* st) {
+  // The dynamic program where the cost matters (its threshold pass is exact at or above it).
+  const Verdict v = verdict_pass(m, max_m, allow_push, kGraspable, st);
+  if (v.with_push >= kGraspable) return v.with_push;
+  // Below it the max-min value is the highest level some order keeps at every entry.
+  for (int level : {int{kFailsGripper}, int{kFailsFingers}, int{kFailsSupport}})
+    if (order_exists(m, max_m, allow_push, level, st)) return level;
+  return kFailsPath;
+}
+
 bool best_order(const SolutionModel& m, int max_m, bool allow_push, int64_t deadline_ns, Order* out,
                 OrderStats* st) {
   // cost = 2 * manipulations + pushes (pushes are 0 or 1): lexicographic in one integer.

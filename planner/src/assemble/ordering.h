@@ -107,6 +107,12 @@ struct Verdict {
 // (false: with_push == no_push).
 Verdict verdict(const SolutionModel& m, int max_manipulations, bool allow_push, OrderStats* stats);
 
+// verdict(...).with_push alone, the planner's classification, cheaper below kGraspable: there
+// the level is the highest some order keeps at every entry, and a depth-first search stops at
+// the first such order where the dynamic program goes through every state.
+int verdict_with_push(const SolutionModel& m, int max_manipulations, bool allow_push,
+                      OrderStats* stats);
+
 // The best order (fewest manipulations, then pushes), or false. deadline_ns: steady clock time
 // in ns after which the search gives up (0: none), setting stats->bored.
 bool best_order(const SolutionModel& m, int max_manipulations, bool allow_push, int64_t deadline_ns,
