@@ -23,32 +23,45 @@ PartMask bit(int p) {
 // (finger cells and a pushed part's far finger) and one up; -1 outside the target.
 class OwnerGrid {
  public:
-  // buffer is reused from solution to solution (no allocation once it has grown).
-  OwnerGrid(const Shape& target, const Solution& s, std::vector<int>& buffer) : owner_(buffer) {
+  // The buffers are reused from solution to solution (no allocation once they have grown).
+  OwnerGrid(const Shape& target, const Solution& s, std::vector<int>& buffer,
+            std::vector<PartMask>& above_buffer)
+      : owner_(buffer), above_(above_buffer) {
     Box b = bounding_box(target.cells);
     lo_ = b.min - Cell{2, 2, 0};
     hi_ = b.max + Cell{2, 2, 1};
     nx_ = hi_.x - lo_.x + 1;
     ny_ = hi_.y - lo_.y + 1;
     nz_ = hi_.z - lo_.z + 1;
-    owner_.assign(static_cast<size_t>(nx_) * ny_ * nz_, -1);
+    const size_t size = static_cast<size_t>(nx_) * ny_ * nz_;
+    owner_.assign(size, -1);
     for (size_t i = 0; i < s.parts.size(); ++i)
       for (const Cell& c : s.parts[i].cells) owner_[index(c)] = static_cast<int>(i);
+    // Each column swept down from its top: the parts above a cell are those above the cell over
+    // it, and that cell's own.
+    above_.assign(size, 0);
+    const size_t layer = static_cast<size_t>(nx_) * ny_;
+    for (size_t i = size - layer; i-- > 0;) {
+      const int q = owner_[i + layer];
+      above_[i] = above_[i + layer] | (q >= 0 ? PartMask{1} << q : 0);
+    }
   }
-  int at(Cell c) const {
-    if (c.x < lo_.x || c.y < lo_.y || c.z < lo_.z || c.x > hi_.x || c.y > hi_.y || c.z > hi_.z)
-      return -1;
-    return owner_[index(c)];
-  }
-  int top() const { return hi_.z - 1; }
+  int at(Cell c) const { return inside(c) ? owner_[index(c)] : -1; }
+  // The parts with a cell straight above c (in its column, any height).
+  PartMask above(Cell c) const { return inside(c) ? above_[index(c)] : 0; }
 
  private:
+  bool inside(Cell c) const {
+    return c.x >= lo_.x && c.y >= lo_.y && c.z >= lo_.z && c.x <= hi_.x && c.y <= hi_.y &&
+           c.z <= hi_.z;
+  }
   size_t index(Cell c) const {
     return (static_cast<size_t>(c.z - lo_.z) * ny_ + (c.y - lo_.y)) * nx_ + (c.x - lo_.x);
   }
   Cell lo_, hi_;
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<int>& owner_;
+  std::vector<PartMask>& above_;
 };
 
 // The assemblage states of one search: dense arrays for small part sets, a hash map beyond.
@@ -188,7 +201,7 @@ void build_model(const Shape& target, const PartSet& parts, const Solution& solu
                      "the assembly planner handles at most " + std::to_string(kMaxOrderParts) +
                          " parts, got " + std::to_string(m.n));
   m.all = m.n == 64 ? ~PartMask{0} : bit(m.n) - 1;
-  OwnerGrid owner(target, solution, m.grid_scratch);
+  OwnerGrid owner(target, solution, m.grid_scratch, m.above_scratch);
   const Box box = bounding_box(target.cells);
   const int table_z = box.min.z;
 
@@ -201,14 +214,7 @@ void build_model(const Shape& target, const PartSet& parts, const Solution& solu
     for (int z = table_z; z < top; ++z) higher[z - table_z] |= bit(q);
   }
   auto higher_than = [&](int z) { return higher[z - table_z]; };
-  auto column_above = [&](Cell c, int self) {
-    PartMask mask = 0;
-    for (Cell u = c + kUp; u.z <= owner.top(); u = u + kUp) {
-      int q = owner.at(u);
-      if (q >= 0 && q != self) mask |= bit(q);
-    }
-    return mask;
-  };
+  auto column_above = [&](Cell c, int self) { return owner.above(c) & ~bit(self); };
 
   m.parts.resize(m.n);
   for (PartEntry& e : m.parts) {
@@ -237,6 +243,21 @@ void build_model(const Shape& target, const PartSet& parts, const Solution& solu
       else
         e.support |= bit(q);
     }
+    // The last-part push (RULES.md 4): displaced by s along the finger axis. At the displaced
+    // pose its cells and the path above them must be free of the assemblage (the same for every
+    // grasp along that axis: displaced[axis][s > 0]), and so must the far finger cell g + 2s;
+    // the near finger cell is g itself, vacated.
+    PartMask displaced[2][2] = {};
+    for (int axis = 0; axis < 2; ++axis)
+      for (int s : {1, -1}) {
+        PartMask& mask = displaced[axis][s > 0];
+        for (const Cell& c : f) {
+          const Cell d = c + Cell{kAxis[axis].x * s, kAxis[axis].y * s, 0};
+          const int q = owner.at(d);
+          if (q >= 0 && q != p) mask |= bit(q);
+          mask |= column_above(d, p);
+        }
+      }
     const PartRegrasp& r = regrasp[placed.part];
     Cell offset = bounding_box(f).min;
     for (const OrientedGrasp& og : r.grasps.at(placed.orientation)) {
@@ -252,20 +273,11 @@ void build_model(const Shape& target, const PartSet& parts, const Solution& solu
         if (q >= 0) o.fingers |= bit(q);
       }
       e.straight.push_back(o);
-      // The last-part push (RULES.md 4): displaced by s along the finger axis. At the displaced
-      // pose its cells and the path above them must be free of the assemblage, and so must the
-      // far finger cell g + 2s; the near finger cell is g itself, vacated.
       for (int s : {1, -1}) {
         PutOption po = o;
         po.push = s;
-        po.fingers = 0;
+        po.fingers = displaced[og.axis][s > 0];
         Cell shift{ax.x * s, ax.y * s, 0};
-        for (const Cell& c : f) {
-          Cell d = c + shift;
-          int q = owner.at(d);
-          if (q >= 0 && q != p) po.fingers |= bit(q);
-          po.fingers |= column_above(d, p);
-        }
         int q = owner.at(g + shift + shift);
         if (q >= 0 && q != p) po.fingers |= bit(q);
         e.push.push_back(po);

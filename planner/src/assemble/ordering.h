@@ -61,6 +61,7 @@ struct SolutionModel {
   std::vector<PartMask> touch_x, touch_y;
   // Scratch space reused by build_model when a model is rebuilt in place.
   std::vector<int> grid_scratch;
+  std::vector<PartMask> above_scratch;
   std::vector<PartMask> higher_scratch;
 };
 
