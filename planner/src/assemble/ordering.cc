@@ -145,13 +145,14 @@ bool usable(const PutOption& o, int max_m) {
   return o.cost >= 0 && o.cost <= max_m;
 }
 
-// Whether part p could still come last by a push (its push options see S = all but p, fixed).
-bool push_possible(const SolutionModel& m, int p, int max_m) {
+// Whether part p could still come last by a push (its push options see S = all but p, fixed);
+// any_cost: also by a push no regrasp reaches.
+bool push_possible(const SolutionModel& m, int p, int max_m, bool any_cost = false) {
   PartMask others = m.all & ~bit(p);
   const PartEntry& e = m.parts[p];
   if ((e.above & others) || e.unsupportable || (e.support & ~others)) return false;
   for (const PutOption& o : e.push)
-    if (usable(o, max_m) && !((o.fingers | o.gripper) & others)) return true;
+    if ((any_cost || usable(o, max_m)) && !((o.fingers | o.gripper) & others)) return true;
   return false;
 }
 
@@ -299,15 +300,19 @@ void build_model(const Shape& target, const PartSet& parts, const Solution& solu
 // graspable order; at lower T only the path-blocked part is dead.
 namespace {
 
+// exact_at_threshold: the dead-part rule keeps a part that could come last by a push no regrasp
+// reaches (its entry is kGraspable then), so that the pass alone is exact at kGraspable; else
+// (verdict's own passes, which a lower pass corrects) such a push does not keep it.
 Verdict verdict_pass(const SolutionModel& m, int max_m, bool allow_push, int threshold,
-                     OrderStats* st) {
+                     OrderStats* st, bool exact_at_threshold = false) {
   StateMap<int8_t> value(m.n, -1);
   std::vector<PartMask> layer{0}, next;
   value.put(0, 127);
   Verdict v;
   // Whether each part could come last by a push, grasps valid (4.3/4.4), cost ignored.
   std::vector<bool> can_push(m.n);
-  for (int p = 0; p < m.n; ++p) can_push[p] = allow_push && push_possible(m, p, 1 << 20);
+  for (int p = 0; p < m.n; ++p)
+    can_push[p] = allow_push && push_possible(m, p, 1 << 20, exact_at_threshold);
   for (int depth = 0; depth < m.n; ++depth) {
     next.clear();
     const bool last = depth == m.n - 1;
@@ -429,7 +434,7 @@ bool order_exists(const SolutionModel& m, int max_m, bool allow_push, int thresh
 
 int verdict_with_push(const SolutionModel& m, int max_m, bool allow_push, OrderStats* st) {
   // The dynamic program where the cost matters (its threshold pass is exact at or above it).
-  const Verdict v = verdict_pass(m, max_m, allow_push, kGraspable, st);
+  const Verdict v = verdict_pass(m, max_m, allow_push, kGraspable, st, true);
   if (v.with_push >= kGraspable) return v.with_push;
   // Below it the max-min value is the highest level some order keeps at every entry.
   for (int level : {int{kFailsGripper}, int{kFailsFingers}, int{kFailsSupport}})
