@@ -156,6 +156,55 @@ bool push_possible(const SolutionModel& m, int p, int max_m, bool any_cost = fal
   return false;
 }
 
+// The parts that must be in before p can enter with 4.2 holding (*need, per part): its supports,
+// theirs, and so on. false when some part can never enter with 4.2 holding: a support cycle, or
+// an unsupportable part (itself or on the way down).
+bool support_closures(const SolutionModel& m, std::vector<PartMask>* need) {
+  need->assign(m.n, 0);
+  for (int p = 0; p < m.n; ++p) {
+    PartMask c = m.parts[p].support, seen = 0;
+    for (PartMask open = c; open; open = c & ~seen) {
+      const int q = std::countr_zero(open);
+      seen |= bit(q);
+      c |= m.parts[q].support;
+    }
+    if ((c & bit(p)) || m.parts[p].unsupportable) return false;
+    for (PartMask q = c; q; q &= q - 1)
+      if (m.parts[std::countr_zero(q)].unsupportable) return false;
+    (*need)[p] = c;
+  }
+  return true;
+}
+
+// The dead-part rule at a threshold: whether a missing part can never enter at a level >=
+// threshold once the parts of s are in. 4.1 refutes it at any threshold; from kFailsGripper on
+// so do the fingers (4.3) of every straight grasp, and from kGraspable on the gripper (4.4)
+// too, unless it may come last by a push (by_push). All of these only get worse as s grows.
+bool dead_at(const PartEntry& e, PartMask s, int threshold, bool by_push) {
+  if (e.above & s) return true;
+  if (threshold < kFailsGripper || by_push) return false;
+  const bool gripper = threshold >= kGraspable;
+  for (const PutOption& o : e.straight)
+    if (!((o.fingers | (gripper ? o.gripper : 0)) & s)) return false;
+  return true;
+}
+
+// Whether some missing part of s is dead (dead_at). A part's entry comes at some S' holding s
+// and, where 4.2 must hold, need[p] (empty: not used), so it is judged at s | need[p]; the
+// refutations only the closure makes are counted in st->closure_prunes.
+bool some_part_dead(const SolutionModel& m, PartMask s, int threshold,
+                    const std::vector<bool>& by_push, const std::vector<PartMask>& need,
+                    OrderStats* st) {
+  for (int p = 0; p < m.n; ++p) {
+    if (s & bit(p)) continue;
+    const PartMask at = need.empty() ? s : s | need[p];
+    if (!dead_at(m.parts[p], at, threshold, by_push[p])) continue;
+    if (at != s && !dead_at(m.parts[p], s, threshold, by_push[p])) ++st->closure_prunes;
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 int64_t now_ns() {
@@ -177,6 +226,8 @@ OrderStats& OrderStats::operator+=(const OrderStats& o) {
   rejected_gripper += o.rejected_gripper;
   rejected_regrasp += o.rejected_regrasp;
   dead_part_prunes += o.dead_part_prunes;
+  closure_prunes += o.closure_prunes;
+  never_supported += o.never_supported;
   backjumps += o.backjumps;
   levels_skipped += o.levels_skipped;
   bored = bored || o.bored;
@@ -313,22 +364,21 @@ Verdict verdict_pass(const SolutionModel& m, int max_m, bool allow_push, int thr
   std::vector<bool> can_push(m.n);
   for (int p = 0; p < m.n; ++p)
     can_push[p] = allow_push && push_possible(m, p, 1 << 20, exact_at_threshold);
+  // Exact at the threshold (only verdict_with_push asks, at kGraspable): no order reaches it
+  // unless 4.2 holds at every entry, so each part is judged with its support closure in.
+  std::vector<PartMask> need;
+  if (exact_at_threshold && threshold >= kFailsFingers && !support_closures(m, &need)) {
+    ++st->never_supported;
+    return v;
+  }
+  // The dead-part rule below kGraspable is 4.1's alone here (verdict's lower passes).
+  const int dead_rule = threshold < kGraspable ? kFailsPath : threshold;
   for (int depth = 0; depth < m.n; ++depth) {
     next.clear();
     const bool last = depth == m.n - 1;
     for (PartMask s : layer) {
       int vs = value.get(s);
-      bool dead = false;
-      for (int p = 0; p < m.n && !dead; ++p) {
-        if (s & bit(p)) continue;
-        const PartEntry& e = m.parts[p];
-        if (e.above & s) dead = true;
-        if (dead || threshold < kGraspable || can_push[p]) continue;
-        dead = true;
-        for (const PutOption& o : e.straight)
-          if (!((o.fingers | o.gripper) & s)) dead = false;
-      }
-      if (dead) {
+      if (some_part_dead(m, s, dead_rule, can_push, need, st)) {
         ++st->dead_part_prunes;
         continue;
       }
@@ -384,6 +434,12 @@ namespace {
 // kFailsGripper, every straight grasp's fingers blocked and no push that could be free).
 bool order_exists(const SolutionModel& m, int max_m, bool allow_push, int threshold,
                   OrderStats* st) {
+  // Where 4.2 must hold at every entry, each part is judged with its support closure in.
+  std::vector<PartMask> need;
+  if (threshold >= kFailsFingers && !support_closures(m, &need)) {
+    ++st->never_supported;
+    return false;
+  }
   StateMap<uint8_t> refuted(m.n, 0);
   // Whether p could come last by a push whose fingers are free (the gripper and cost ignored).
   std::vector<bool> push_free(m.n, false);
@@ -393,16 +449,7 @@ bool order_exists(const SolutionModel& m, int max_m, bool allow_push, int thresh
       push_free[p] = push_free[p] || !(o.fingers & others);
   }
   auto dead = [&](PartMask s) {
-    for (int p = 0; p < m.n; ++p) {
-      if (s & bit(p)) continue;
-      const PartEntry& e = m.parts[p];
-      if (e.above & s) return true;
-      if (threshold < kFailsGripper || push_free[p]) continue;
-      bool open = false;
-      for (const PutOption& o : e.straight) open = open || !(o.fingers & s);
-      if (!open) return true;
-    }
-    return false;
+    return some_part_dead(m, s, std::min(threshold, int{kFailsGripper}), push_free, need, st);
   };
   auto dfs = [&](auto& self, PartMask s, int depth) -> bool {
     if (s == m.all) return true;

@@ -70,6 +70,10 @@ struct OrderStats {
   uint64_t rejected_gripper = 0;  // ... by 4.4
   uint64_t rejected_regrasp = 0;  // ... by the per-part manipulation limit (5)
   uint64_t dead_part_prunes = 0;  // states refuted because a missing part can never enter
+  // ... of those, the ones refuted only once a part's support closure (the parts that must be
+  // in before 4.2 lets it in) is counted in: its own grasps blocked by what must be under it
+  uint64_t closure_prunes = 0;
+  uint64_t never_supported = 0;  // verdict searches ended at once: some part can never pass 4.2
   uint64_t backjumps = 0;         // failure-directed backjumps to a culprit
   uint64_t levels_skipped = 0;    // search levels those backjumps leapt over
   bool bored = false;             // stopped by a deadline before a verdict
