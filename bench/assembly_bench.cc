@@ -10,8 +10,9 @@
 //  - BM_Regrasp_Soma: the regrasp tables of the seven parts.
 //  - BM_PlanSearch_*: the complete best-plan search (issue 13): the cube on one thread
 //    (baseline) and on two, and Bedlam's whole search on two (one iteration: minutes of CPU;
-//    run it alone, --benchmark_filter=PlanSearch_Bedlam). Counters: solver nodes, solutions
+//    run it alone, --benchmark_filter=PlanSearch_Bedlam$). Counters: solver nodes, solutions
 //    examined and rejected early (unreachable orientation), solutions per second.
+//    BM_PlanSearch_BedlamPrefix: Bedlam's first 20000 solutions on one thread (seconds).
 //
 //   build-asm/bin/assembly_bench
 #include <benchmark/benchmark.h>
@@ -254,9 +255,30 @@ void BM_PlanSearch_Cube2Threads(benchmark::State& s) {
 void BM_PlanSearch_Bedlam(benchmark::State& s) {
   plan_search(s, "bedlam", 2);
 }
+// A fixed prefix of Bedlam's plan search on one thread (the same solutions every run): where
+// the per-solution stages' time goes, without minutes of CPU. Counters: the per-solution cost
+// of the stages and how many solutions the early verdict spared the stricter stages.
+void BM_PlanSearch_BedlamPrefix(benchmark::State& state) {
+  const Figure& f = figure("bedlam");
+  const PartSet& parts = parts_of(f);
+  Layout layout = default_layout(parts);
+  PlanOptions o;
+  o.boredom = false;
+  o.threads = 1;
+  o.max_solutions = 20000;
+  PlanResult r;
+  for (auto _ : state) r = plan_assembly(f.shape, parts, layout, RobotSettings{}, o, nullptr);
+  if (r.solutions_examined != o.max_solutions) state.SkipWithError("fewer solutions than asked");
+  state.counters["solutions"] = static_cast<double>(r.solutions_examined);
+  state.counters["stages_us_per_solution"] = 1e6 * r.ordering_seconds / r.solutions_examined;
+  state.counters["strict_stages_skipped"] = static_cast<double>(r.strict_stages_skipped);
+  state.counters["closure_prunes"] = static_cast<double>(r.order.closure_prunes);
+  state.counters["plans"] = static_cast<double>(r.plans.size());
+}
 BENCHMARK(BM_PlanSearch_Baseline)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlanSearch_Cube2Threads)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlanSearch_Bedlam)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_PlanSearch_BedlamPrefix)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 }  // namespace somaplan

@@ -46,15 +46,14 @@ class OwnerGrid {
       above_[i] = above_[i + layer] | (q >= 0 ? PartMask{1} << q : 0);
     }
   }
-  int at(Cell c) const { return inside(c) ? owner_[index(c)] : -1; }
+  // c must be within two cells sideways and one up of a target cell, in the target's layers
+  // (every cell build_model asks about is: a finger cell, a pushed part's far finger, a
+  // neighbour below or beside a cubie), so there is no bounds test.
+  int at(Cell c) const { return owner_[index(c)]; }
   // The parts with a cell straight above c (in its column, any height).
-  PartMask above(Cell c) const { return inside(c) ? above_[index(c)] : 0; }
+  PartMask above(Cell c) const { return above_[index(c)]; }
 
  private:
-  bool inside(Cell c) const {
-    return c.x >= lo_.x && c.y >= lo_.y && c.z >= lo_.z && c.x <= hi_.x && c.y <= hi_.y &&
-           c.z <= hi_.z;
-  }
   size_t index(Cell c) const {
     return (static_cast<size_t>(c.z - lo_.z) * ny_ + (c.y - lo_.y)) * nx_ + (c.x - lo_.x);
   }
@@ -445,8 +444,7 @@ bool order_exists(const SolutionModel& m, int max_m, bool allow_push, int thresh
   std::vector<bool> push_free(m.n, false);
   for (int p = 0; p < m.n && allow_push; ++p) {
     const PartMask others = m.all & ~bit(p);
-    for (const PutOption& o : m.parts[p].push)
-      push_free[p] = push_free[p] || !(o.fingers & others);
+    for (const PutOption& o : m.parts[p].push) push_free[p] = push_free[p] || !(o.fingers & others);
   }
   auto dead = [&](PartMask s) {
     return some_part_dead(m, s, std::min(threshold, int{kFailsGripper}), push_free, need, st);
