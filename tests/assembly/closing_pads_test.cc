@@ -45,5 +45,34 @@ TEST(ClosingPads, APartLeftOverTheEdgeOfItsClosedSupportTopples) {
   EXPECT_FALSE(pads_close_stably(shape_of(tower), solution(tower), pads, 0.125));
 }
 
+// A bar of three cubies over a layer of fifteen cubies, each its own part: the bar's bottom
+// squares could rest on any of them. With a pad along x on every one, the combinations of
+// closed and open parts (2^16 along x) are beyond what the check enumerates: it refuses the
+// solution, saying so, rather than accepting it unchecked.
+TEST(ClosingPads, TooManyPaddedPartsUnderAPartAreRefusedNotAccepted) {
+  std::vector<Cells> parts;
+  for (int x = 0; x < 5; ++x)
+    for (int y = 0; y < 3; ++y) parts.push_back({{x, y, 0}});
+  parts.push_back({{1, 1, 1}, {2, 1, 1}, {3, 1, 1}});
+  const int bar = static_cast<int>(parts.size()) - 1;
+  Pads pads;
+  pads.x.assign(parts.size(), 1);
+  pads.y.assign(parts.size(), 0);
+  int unstable = -1;
+  bool too_many = false;
+  EXPECT_FALSE(
+      pads_close_stably(shape_of(parts), solution(parts), pads, 0.125, &unstable, &too_many));
+  EXPECT_TRUE(too_many);
+  EXPECT_EQ(unstable, bar);
+  // No pads at all: closing moves nothing, there is one combination, checked: stable.
+  pads.x.assign(parts.size(), 0);
+  unstable = -1;
+  too_many = true;
+  EXPECT_TRUE(
+      pads_close_stably(shape_of(parts), solution(parts), pads, 0.125, &unstable, &too_many));
+  EXPECT_FALSE(too_many);
+  EXPECT_EQ(unstable, -1);
+}
+
 }  // namespace
 }  // namespace somaplan

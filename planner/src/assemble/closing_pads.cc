@@ -10,8 +10,9 @@
 namespace somaplan::detail {
 
 bool pads_close_stably(const Shape& target, const Solution& s, const Pads& pads, double pad_cubits,
-                       int* unstable) {
+                       int* unstable, bool* too_many) {
   if (unstable) *unstable = -1;
+  if (too_many) *too_many = false;
   if (pads.cycle) return true;  // not assemblable anyway
   const int table_z = bounding_box(target.cells).min.z;
   const int n = static_cast<int>(s.parts.size());

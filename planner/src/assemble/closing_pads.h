@@ -20,6 +20,6 @@ namespace somaplan::detail {
 // Whether every part of s stays stable in every such combination. -1 in *unstable when so, else
 // the first part that can topple.
 bool pads_close_stably(const Shape& target, const Solution& s, const Pads& pads, double pad_cubits,
-                       int* unstable = nullptr);
+                       int* unstable = nullptr, bool* too_many = nullptr);
 
 }  // namespace somaplan::detail
