@@ -96,8 +96,8 @@ TEST(PlanSearchSpeed, BedlamPrefixSkipsTheStricterStagesWhereTheVerdictIsFinal) 
   o.boredom = false;
   o.threads = 1;
   o.max_solutions = 2000;
-  const PlanResult r = plan_assembly(f.shape, parts, default_layout(parts), RobotSettings{}, o,
-                                     nullptr);
+  const PlanResult r =
+      plan_assembly(f.shape, parts, default_layout(parts), RobotSettings{}, o, nullptr);
   EXPECT_EQ(r.solutions_examined, 2000u);
   EXPECT_GT(r.strict_stages_skipped, 0u);
   uint64_t at_most_fingers = 0;

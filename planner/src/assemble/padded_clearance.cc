@@ -46,9 +46,8 @@ class Columns {
     std::vector<int> fill(start_.begin(), start_.end() - 1);
     for (size_t q = 0; q < s.parts.size(); ++q)
       for (const Cell& c : s.parts[q].cells)
-        standing_[fill[index(c.x, c.y)]++] = {static_cast<int>(q), c.z,
-                                              c.x + pads.x[q] * pad_cubits,
-                                              c.y + pads.y[q] * pad_cubits};
+        standing_[fill[index(c.x, c.y)]++] = {
+            static_cast<int>(q), c.z, c.x + pads.x[q] * pad_cubits, c.y + pads.y[q] * pad_cubits};
   }
   // The cubies of column (x, y); empty outside the grid.
   std::pair<const Standing*, const Standing*> at(int x, int y) const {
@@ -58,9 +57,7 @@ class Columns {
   }
 
  private:
-  size_t index(int x, int y) const {
-    return static_cast<size_t>(y - lo_y_) * nx_ + (x - lo_x_);
-  }
+  size_t index(int x, int y) const { return static_cast<size_t>(y - lo_y_) * nx_ + (x - lo_x_); }
   int lo_x_ = 0, hi_x_ = 0, lo_y_ = 0, hi_y_ = 0, nx_ = 1;
   std::vector<int> start_;
   std::vector<Standing> standing_;

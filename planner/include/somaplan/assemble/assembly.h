@@ -74,9 +74,9 @@ struct OrderStats {
   // in before 4.2 lets it in) is counted in: its own grasps blocked by what must be under it
   uint64_t closure_prunes = 0;
   uint64_t never_supported = 0;  // verdict searches ended at once: some part can never pass 4.2
-  uint64_t backjumps = 0;         // failure-directed backjumps to a culprit
-  uint64_t levels_skipped = 0;    // search levels those backjumps leapt over
-  bool bored = false;             // stopped by a deadline before a verdict
+  uint64_t backjumps = 0;        // failure-directed backjumps to a culprit
+  uint64_t levels_skipped = 0;   // search levels those backjumps leapt over
+  bool bored = false;            // stopped by a deadline before a verdict
   OrderStats& operator+=(const OrderStats& o);
 };
 
