@@ -392,11 +392,13 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
     Failure f = classify(level, pads.cycle);
     // Stricter than RULES.md 6-7 (closing_pads.h): assemblable, but a part can topple while the
     // final pats close the pads. Counted with the pads that cannot be used (pad_cycle).
-    uint64_t unstable_closing = 0;
+    uint64_t unstable_closing = 0, closing_too_many = 0;
+    bool too_many = false;
     if (options.stable_pad_closing && f == Failure::none &&
-        !pads_close_stably(target, s, pads, robot.pad_cubits)) {
+        !pads_close_stably(target, s, pads, robot.pad_cubits, nullptr, &too_many)) {
       f = Failure::pad_cycle;
       unstable_closing = 1;
+      closing_too_many = too_many;
     }
     bool bored_here = false;
     uint64_t rejected = 0, refused = 0;
@@ -452,6 +454,7 @@ PlanResult plan_assembly(const Shape& target, const PartSet& parts, const Layout
       result.padded_conflict += padded_conflict;
       result.unsettled_push += unsettled_push;
       result.unstable_closing += unstable_closing;
+      result.closing_too_many += closing_too_many;
       result.strict_stages_skipped += stages_skipped;
       if (!rejection.empty()) result.last_rejection = rejection;
       ++result.failures[static_cast<int>(f)];

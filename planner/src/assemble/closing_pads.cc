@@ -32,21 +32,26 @@ bool pads_close_stably(const Shape& target, const Solution& s, const Pads& pads,
           under = under || (c.z == b.z - 1 && std::abs(c.x - b.x) <= 1 && std::abs(c.y - b.y) <= 1);
       if (under) near.push_back(q);
     }
-    if (near.size() > 12) continue;  // cannot happen with pentacubes; keep the work bounded
     for (int axis = 0; axis < 2; ++axis) {
       // Closing a part with no pad along the axis moves nothing: only the parts with one make
       // different combinations (movable[j] is the index in near of the j-th such part).
       std::vector<size_t> movable;
       for (size_t k = 0; k < near.size(); ++k)
         if ((axis == 0 ? pads.x[near[k]] : pads.y[near[k]]) != 0) movable.push_back(k);
+      // Beyond the bound the combinations are not enumerated (pentacubes stay far below it):
+      // unchecked, the solution is refused, not accepted.
+      if (movable.size() > kMaxPaddedNear) {
+        if (unstable) *unstable = p;
+        if (too_many) *too_many = true;
+        return false;
+      }
+      std::vector<uint8_t> closed(near.size());  // closed[k]: near[k] at no offset along axis
       for (uint32_t subset = 0; subset < (1u << movable.size()); ++subset) {
-        uint32_t closed = 0;  // bit k: near[k] closed
-        for (size_t j = 0; j < movable.size(); ++j)
-          if ((subset >> j) & 1u) closed |= 1u << movable[j];
+        for (size_t j = 0; j < movable.size(); ++j) closed[movable[j]] = (subset >> j) & 1u;
         auto offset = [&](size_t k, int along) {
           const int q = near[k];
           const int pad = along == 0 ? pads.x[q] : pads.y[q];
-          if (along == axis) return (closed >> k) & 1u ? 0.0 : pad * pad_cubits;
+          if (along == axis) return closed[k] ? 0.0 : pad * pad_cubits;
           return along < axis ? 0.0 : pad * pad_cubits;  // x closed in the y phase
         };
         const double ox = offset(0, 0), oy = offset(0, 1);

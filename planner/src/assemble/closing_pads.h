@@ -17,8 +17,13 @@
 
 namespace somaplan::detail {
 
+// The most parts (the part itself and those it could rest on) with a pad along one axis whose
+// combinations are enumerated: 2^12 per part and axis.
+inline constexpr size_t kMaxPaddedNear = 12;
+
 // Whether every part of s stays stable in every such combination. -1 in *unstable when so, else
-// the first part that can topple.
+// the first part that can topple. A part with more than kMaxPaddedNear parts to combine is not
+// checked: false, that part in *unstable, and *too_many set (false otherwise).
 bool pads_close_stably(const Shape& target, const Solution& s, const Pads& pads, double pad_cubits,
                        int* unstable = nullptr, bool* too_many = nullptr);
 

@@ -180,6 +180,9 @@ struct PlanResult {
   // Solutions assemblable (after the two above) but refused under PlanOptions::stable_pad_closing
   // (counted in failures as pad_cycle: pads that cannot be closed).
   uint64_t unstable_closing = 0;
+  // ... of which refused unchecked: a part with more padded parts under or beside it than that
+  // check enumerates the combinations of (closing_pads.h, kMaxPaddedNear).
+  uint64_t closing_too_many = 0;
   // Solutions whose verdict by RULES.md alone is already finger_clearance or worse: the stricter
   // stages above (padded clearance, settled push, closing) are skipped for them, since they can
   // only block more grasps and so leave such a verdict where it is (counted in failures as by
