@@ -561,7 +561,10 @@ Census census(const Shape& target, const PartSet& parts, const Layout& layout,
     // The stricter reading, a separate figure: only where some usable push does not settle.
     Pads pads = pad_offsets(m.touch_x, m.touch_y);
     Verdict settled = v;
-    if (drop_unsettled_pushes(target, s, pads, robot.pad_cubits, &model) > 0)
+    // Dropping pushes only lowers a verdict, and the settled figures count only verdicts at
+    // kGraspable or above: below it the drop cannot change them.
+    if (v.with_push >= kGraspable &&
+        drop_unsettled_pushes(target, s, pads, robot.pad_cubits, &model) > 0)
       settled = verdict(m, M, robot.allow_last_push, &local);
     const Failure f = classify(v.with_push, pads.cycle);
     std::lock_guard<std::mutex> lock(totals);
