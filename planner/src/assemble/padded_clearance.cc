@@ -48,6 +48,10 @@ class Columns {
       for (const Cell& c : s.parts[q].cells)
         standing_[fill[index(c.x, c.y)]++] = {
             static_cast<int>(q), c.z, c.x + pads.x[q] * pad_cubits, c.y + pads.y[q] * pad_cubits};
+    // Highest first in each column: a scan for the cubies at or above a level stops early.
+    for (size_t i = 0; i + 1 < start_.size(); ++i)
+      std::sort(standing_.begin() + start_[i], standing_.begin() + start_[i + 1],
+                [](const Standing& a, const Standing& b) { return a.z > b.z; });
   }
   // The cubies of column (x, y); empty outside the grid.
   std::pair<const Standing*, const Standing*> at(int x, int y) const {
@@ -75,10 +79,12 @@ int add_padded_conflicts(const Solution& s, const Pads& pads, double pad_cubits,
     PartMask mask = 0;
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy) {
+        // A finger cell meets only the columns beside it across the fingers (below).
+        if (across >= 0 && (across == 0 ? dx : dy) == 0) continue;
         const auto [begin, end] = columns.at(c.x + dx, c.y + dy);
-        for (const Standing* it = begin; it != end; ++it) {
+        for (const Standing* it = begin; it != end && it->z >= c.z; ++it) {
           const Standing& e = *it;
-          if (e.part == p || e.z < c.z) continue;
+          if (e.part == p) continue;
           const double ox = overlap(x0, e.x0), oy = overlap(y0, e.y0);
           bool hit;
           if (across < 0 && e.z == c.z)  // a cubie in its layer: face to face with no pad
