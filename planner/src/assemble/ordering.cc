@@ -23,24 +23,35 @@ PartMask bit(int p) {
 // (finger cells and a pushed part's far finger) and one up; -1 outside the target.
 class OwnerGrid {
  public:
-  // buffer is reused from solution to solution (no allocation once it has grown).
-  OwnerGrid(const Shape& target, const Solution& s, std::vector<int>& buffer) : owner_(buffer) {
+  // The buffers are reused from solution to solution (no allocation once they have grown).
+  OwnerGrid(const Shape& target, const Solution& s, std::vector<int>& buffer,
+            std::vector<PartMask>& above_buffer)
+      : owner_(buffer), above_(above_buffer) {
     Box b = bounding_box(target.cells);
     lo_ = b.min - Cell{2, 2, 0};
     hi_ = b.max + Cell{2, 2, 1};
     nx_ = hi_.x - lo_.x + 1;
     ny_ = hi_.y - lo_.y + 1;
     nz_ = hi_.z - lo_.z + 1;
-    owner_.assign(static_cast<size_t>(nx_) * ny_ * nz_, -1);
+    const size_t size = static_cast<size_t>(nx_) * ny_ * nz_;
+    owner_.assign(size, -1);
     for (size_t i = 0; i < s.parts.size(); ++i)
       for (const Cell& c : s.parts[i].cells) owner_[index(c)] = static_cast<int>(i);
+    // Each column swept down from its top: the parts above a cell are those above the cell over
+    // it, and that cell's own.
+    above_.assign(size, 0);
+    const size_t layer = static_cast<size_t>(nx_) * ny_;
+    for (size_t i = size - layer; i-- > 0;) {
+      const int q = owner_[i + layer];
+      above_[i] = above_[i + layer] | (q >= 0 ? PartMask{1} << q : 0);
+    }
   }
-  int at(Cell c) const {
-    if (c.x < lo_.x || c.y < lo_.y || c.z < lo_.z || c.x > hi_.x || c.y > hi_.y || c.z > hi_.z)
-      return -1;
-    return owner_[index(c)];
-  }
-  int top() const { return hi_.z - 1; }
+  // c must be within two cells sideways and one up of a target cell, in the target's layers
+  // (every cell build_model asks about is: a finger cell, a pushed part's far finger, a
+  // neighbour below or beside a cubie), so there is no bounds test.
+  int at(Cell c) const { return owner_[index(c)]; }
+  // The parts with a cell straight above c (in its column, any height).
+  PartMask above(Cell c) const { return above_[index(c)]; }
 
  private:
   size_t index(Cell c) const {
@@ -49,6 +60,7 @@ class OwnerGrid {
   Cell lo_, hi_;
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<int>& owner_;
+  std::vector<PartMask>& above_;
 };
 
 // The assemblage states of one search: dense arrays for small part sets, a hash map beyond.
@@ -132,13 +144,63 @@ bool usable(const PutOption& o, int max_m) {
   return o.cost >= 0 && o.cost <= max_m;
 }
 
-// Whether part p could still come last by a push (its push options see S = all but p, fixed).
-bool push_possible(const SolutionModel& m, int p, int max_m) {
+// Whether part p could still come last by a push (its push options see S = all but p, fixed);
+// any_cost: also by a push no regrasp reaches.
+bool push_possible(const SolutionModel& m, int p, int max_m, bool any_cost = false) {
   PartMask others = m.all & ~bit(p);
   const PartEntry& e = m.parts[p];
   if ((e.above & others) || e.unsupportable || (e.support & ~others)) return false;
   for (const PutOption& o : e.push)
-    if (usable(o, max_m) && !((o.fingers | o.gripper) & others)) return true;
+    if ((any_cost || usable(o, max_m)) && !((o.fingers | o.gripper) & others)) return true;
+  return false;
+}
+
+// The parts that must be in before p can enter with 4.2 holding (*need, per part): its supports,
+// theirs, and so on. false when some part can never enter with 4.2 holding: a support cycle, or
+// an unsupportable part (itself or on the way down).
+bool support_closures(const SolutionModel& m, std::vector<PartMask>* need) {
+  need->assign(m.n, 0);
+  for (int p = 0; p < m.n; ++p) {
+    PartMask c = m.parts[p].support, seen = 0;
+    for (PartMask open = c; open; open = c & ~seen) {
+      const int q = std::countr_zero(open);
+      seen |= bit(q);
+      c |= m.parts[q].support;
+    }
+    if ((c & bit(p)) || m.parts[p].unsupportable) return false;
+    for (PartMask q = c; q; q &= q - 1)
+      if (m.parts[std::countr_zero(q)].unsupportable) return false;
+    (*need)[p] = c;
+  }
+  return true;
+}
+
+// The dead-part rule at a threshold: whether a missing part can never enter at a level >=
+// threshold once the parts of s are in. 4.1 refutes it at any threshold; from kFailsGripper on
+// so do the fingers (4.3) of every straight grasp, and from kGraspable on the gripper (4.4)
+// too, unless it may come last by a push (by_push). All of these only get worse as s grows.
+bool dead_at(const PartEntry& e, PartMask s, int threshold, bool by_push) {
+  if (e.above & s) return true;
+  if (threshold < kFailsGripper || by_push) return false;
+  const bool gripper = threshold >= kGraspable;
+  for (const PutOption& o : e.straight)
+    if (!((o.fingers | (gripper ? o.gripper : 0)) & s)) return false;
+  return true;
+}
+
+// Whether some missing part of s is dead (dead_at). A part's entry comes at some S' holding s
+// and, where 4.2 must hold, need[p] (empty: not used), so it is judged at s | need[p]; the
+// refutations only the closure makes are counted in st->closure_prunes.
+bool some_part_dead(const SolutionModel& m, PartMask s, int threshold,
+                    const std::vector<bool>& by_push, const std::vector<PartMask>& need,
+                    OrderStats* st) {
+  for (int p = 0; p < m.n; ++p) {
+    if (s & bit(p)) continue;
+    const PartMask at = need.empty() ? s : s | need[p];
+    if (!dead_at(m.parts[p], at, threshold, by_push[p])) continue;
+    if (at != s && !dead_at(m.parts[p], s, threshold, by_push[p])) ++st->closure_prunes;
+    return true;
+  }
   return false;
 }
 
@@ -163,6 +225,8 @@ OrderStats& OrderStats::operator+=(const OrderStats& o) {
   rejected_gripper += o.rejected_gripper;
   rejected_regrasp += o.rejected_regrasp;
   dead_part_prunes += o.dead_part_prunes;
+  closure_prunes += o.closure_prunes;
+  never_supported += o.never_supported;
   backjumps += o.backjumps;
   levels_skipped += o.levels_skipped;
   bored = bored || o.bored;
@@ -188,7 +252,7 @@ void build_model(const Shape& target, const PartSet& parts, const Solution& solu
                      "the assembly planner handles at most " + std::to_string(kMaxOrderParts) +
                          " parts, got " + std::to_string(m.n));
   m.all = m.n == 64 ? ~PartMask{0} : bit(m.n) - 1;
-  OwnerGrid owner(target, solution, m.grid_scratch);
+  OwnerGrid owner(target, solution, m.grid_scratch, m.above_scratch);
   const Box box = bounding_box(target.cells);
   const int table_z = box.min.z;
 
@@ -201,14 +265,7 @@ void build_model(const Shape& target, const PartSet& parts, const Solution& solu
     for (int z = table_z; z < top; ++z) higher[z - table_z] |= bit(q);
   }
   auto higher_than = [&](int z) { return higher[z - table_z]; };
-  auto column_above = [&](Cell c, int self) {
-    PartMask mask = 0;
-    for (Cell u = c + kUp; u.z <= owner.top(); u = u + kUp) {
-      int q = owner.at(u);
-      if (q >= 0 && q != self) mask |= bit(q);
-    }
-    return mask;
-  };
+  auto column_above = [&](Cell c, int self) { return owner.above(c) & ~bit(self); };
 
   m.parts.resize(m.n);
   for (PartEntry& e : m.parts) {
@@ -237,6 +294,21 @@ void build_model(const Shape& target, const PartSet& parts, const Solution& solu
       else
         e.support |= bit(q);
     }
+    // The last-part push (RULES.md 4): displaced by s along the finger axis. At the displaced
+    // pose its cells and the path above them must be free of the assemblage (the same for every
+    // grasp along that axis: displaced[axis][s > 0]), and so must the far finger cell g + 2s;
+    // the near finger cell is g itself, vacated.
+    PartMask displaced[2][2] = {};
+    for (int axis = 0; axis < 2; ++axis)
+      for (int s : {1, -1}) {
+        PartMask& mask = displaced[axis][s > 0];
+        for (const Cell& c : f) {
+          const Cell d = c + Cell{kAxis[axis].x * s, kAxis[axis].y * s, 0};
+          const int q = owner.at(d);
+          if (q >= 0 && q != p) mask |= bit(q);
+          mask |= column_above(d, p);
+        }
+      }
     const PartRegrasp& r = regrasp[placed.part];
     Cell offset = bounding_box(f).min;
     for (const OrientedGrasp& og : r.grasps.at(placed.orientation)) {
@@ -252,20 +324,11 @@ void build_model(const Shape& target, const PartSet& parts, const Solution& solu
         if (q >= 0) o.fingers |= bit(q);
       }
       e.straight.push_back(o);
-      // The last-part push (RULES.md 4): displaced by s along the finger axis. At the displaced
-      // pose its cells and the path above them must be free of the assemblage, and so must the
-      // far finger cell g + 2s; the near finger cell is g itself, vacated.
       for (int s : {1, -1}) {
         PutOption po = o;
         po.push = s;
-        po.fingers = 0;
+        po.fingers = displaced[og.axis][s > 0];
         Cell shift{ax.x * s, ax.y * s, 0};
-        for (const Cell& c : f) {
-          Cell d = c + shift;
-          int q = owner.at(d);
-          if (q >= 0 && q != p) po.fingers |= bit(q);
-          po.fingers |= column_above(d, p);
-        }
         int q = owner.at(g + shift + shift);
         if (q >= 0 && q != p) po.fingers |= bit(q);
         e.push.push_back(po);
@@ -287,31 +350,34 @@ void build_model(const Shape& target, const PartSet& parts, const Solution& solu
 // graspable order; at lower T only the path-blocked part is dead.
 namespace {
 
+// exact_at_threshold: the dead-part rule keeps a part that could come last by a push no regrasp
+// reaches (its entry is kGraspable then), so that the pass alone is exact at kGraspable; else
+// (verdict's own passes, which a lower pass corrects) such a push does not keep it.
 Verdict verdict_pass(const SolutionModel& m, int max_m, bool allow_push, int threshold,
-                     OrderStats* st) {
+                     OrderStats* st, bool exact_at_threshold = false) {
   StateMap<int8_t> value(m.n, -1);
   std::vector<PartMask> layer{0}, next;
   value.put(0, 127);
   Verdict v;
   // Whether each part could come last by a push, grasps valid (4.3/4.4), cost ignored.
   std::vector<bool> can_push(m.n);
-  for (int p = 0; p < m.n; ++p) can_push[p] = allow_push && push_possible(m, p, 1 << 20);
+  for (int p = 0; p < m.n; ++p)
+    can_push[p] = allow_push && push_possible(m, p, 1 << 20, exact_at_threshold);
+  // Exact at the threshold (only verdict_with_push asks, at kGraspable): no order reaches it
+  // unless 4.2 holds at every entry, so each part is judged with its support closure in.
+  std::vector<PartMask> need;
+  if (exact_at_threshold && threshold >= kFailsFingers && !support_closures(m, &need)) {
+    ++st->never_supported;
+    return v;
+  }
+  // The dead-part rule below kGraspable is 4.1's alone here (verdict's lower passes).
+  const int dead_rule = threshold < kGraspable ? kFailsPath : threshold;
   for (int depth = 0; depth < m.n; ++depth) {
     next.clear();
     const bool last = depth == m.n - 1;
     for (PartMask s : layer) {
       int vs = value.get(s);
-      bool dead = false;
-      for (int p = 0; p < m.n && !dead; ++p) {
-        if (s & bit(p)) continue;
-        const PartEntry& e = m.parts[p];
-        if (e.above & s) dead = true;
-        if (dead || threshold < kGraspable || can_push[p]) continue;
-        dead = true;
-        for (const PutOption& o : e.straight)
-          if (!((o.fingers | o.gripper) & s)) dead = false;
-      }
-      if (dead) {
+      if (some_part_dead(m, s, dead_rule, can_push, need, st)) {
         ++st->dead_part_prunes;
         continue;
       }
@@ -357,6 +423,68 @@ Verdict verdict(const SolutionModel& m, int max_m, bool allow_push, OrderStats* 
     if (v.with_push >= threshold) return v;
   }
   return v;
+}
+
+namespace {
+
+// Whether some order has every entry at level >= threshold (below kGraspable, where only the
+// rules' pass or fail matters, not the cost): depth-first, stopping at the first such order,
+// with refuted states memoized and the dead-part rule of that threshold (4.1 at any; 4.3 too at
+// kFailsGripper, every straight grasp's fingers blocked and no push that could be free).
+bool order_exists(const SolutionModel& m, int max_m, bool allow_push, int threshold,
+                  OrderStats* st) {
+  // Where 4.2 must hold at every entry, each part is judged with its support closure in.
+  std::vector<PartMask> need;
+  if (threshold >= kFailsFingers && !support_closures(m, &need)) {
+    ++st->never_supported;
+    return false;
+  }
+  StateMap<uint8_t> refuted(m.n, 0);
+  // Whether p could come last by a push whose fingers are free (the gripper and cost ignored).
+  std::vector<bool> push_free(m.n, false);
+  for (int p = 0; p < m.n && allow_push; ++p) {
+    const PartMask others = m.all & ~bit(p);
+    for (const PutOption& o : m.parts[p].push) push_free[p] = push_free[p] || !(o.fingers & others);
+  }
+  auto dead = [&](PartMask s) {
+    return some_part_dead(m, s, std::min(threshold, int{kFailsGripper}), push_free, need, st);
+  };
+  auto dfs = [&](auto& self, PartMask s, int depth) -> bool {
+    if (s == m.all) return true;
+    if (refuted.get(s)) {
+      ++st->memo_hits;
+      return false;
+    }
+    ++st->states;
+    if (dead(s)) {
+      ++st->dead_part_prunes;
+      refuted.put(s, 1);
+      return false;
+    }
+    const bool last = depth == m.n - 1;
+    for (int p = 0; p < m.n; ++p) {
+      if (s & bit(p)) continue;
+      ++st->entries_tried;
+      if (try_entry(m.parts[p], s, last && allow_push, max_m, st).level >= threshold &&
+          self(self, s | bit(p), depth + 1))
+        return true;
+    }
+    refuted.put(s, 1);
+    return false;
+  };
+  return dfs(dfs, 0, 0);
+}
+
+}  // namespace
+
+int verdict_with_push(const SolutionModel& m, int max_m, bool allow_push, OrderStats* st) {
+  // The dynamic program where the cost matters (its threshold pass is exact at or above it).
+  const Verdict v = verdict_pass(m, max_m, allow_push, kGraspable, st, true);
+  if (v.with_push >= kGraspable) return v.with_push;
+  // Below it the max-min value is the highest level some order keeps at every entry.
+  for (int level : {int{kFailsGripper}, int{kFailsFingers}, int{kFailsSupport}})
+    if (order_exists(m, max_m, allow_push, level, st)) return level;
+  return kFailsPath;
 }
 
 bool best_order(const SolutionModel& m, int max_m, bool allow_push, int64_t deadline_ns, Order* out,

@@ -61,6 +61,7 @@ struct SolutionModel {
   std::vector<PartMask> touch_x, touch_y;
   // Scratch space reused by build_model when a model is rebuilt in place.
   std::vector<int> grid_scratch;
+  std::vector<PartMask> above_scratch;
   std::vector<PartMask> higher_scratch;
 };
 
@@ -106,6 +107,12 @@ struct Verdict {
 // max_manipulations is the per-part limit; allow_push whether the last part may be pushed
 // (false: with_push == no_push).
 Verdict verdict(const SolutionModel& m, int max_manipulations, bool allow_push, OrderStats* stats);
+
+// verdict(...).with_push alone, the planner's classification, cheaper below kGraspable: there
+// the level is the highest some order keeps at every entry, and a depth-first search stops at
+// the first such order where the dynamic program goes through every state.
+int verdict_with_push(const SolutionModel& m, int max_manipulations, bool allow_push,
+                      OrderStats* stats);
 
 // The best order (fewest manipulations, then pushes), or false. deadline_ns: steady clock time
 // in ns after which the search gives up (0: none), setting stats->bored.

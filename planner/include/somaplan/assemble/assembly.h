@@ -70,9 +70,13 @@ struct OrderStats {
   uint64_t rejected_gripper = 0;  // ... by 4.4
   uint64_t rejected_regrasp = 0;  // ... by the per-part manipulation limit (5)
   uint64_t dead_part_prunes = 0;  // states refuted because a missing part can never enter
-  uint64_t backjumps = 0;         // failure-directed backjumps to a culprit
-  uint64_t levels_skipped = 0;    // search levels those backjumps leapt over
-  bool bored = false;             // stopped by a deadline before a verdict
+  // ... of those, the ones refuted only once a part's support closure (the parts that must be
+  // in before 4.2 lets it in) is counted in: its own grasps blocked by what must be under it
+  uint64_t closure_prunes = 0;
+  uint64_t never_supported = 0;  // verdict searches ended at once: some part can never pass 4.2
+  uint64_t backjumps = 0;        // failure-directed backjumps to a culprit
+  uint64_t levels_skipped = 0;   // search levels those backjumps leapt over
+  bool bored = false;            // stopped by a deadline before a verdict
   OrderStats& operator+=(const OrderStats& o);
 };
 
@@ -176,6 +180,14 @@ struct PlanResult {
   // Solutions assemblable (after the two above) but refused under PlanOptions::stable_pad_closing
   // (counted in failures as pad_cycle: pads that cannot be closed).
   uint64_t unstable_closing = 0;
+  // ... of which refused unchecked: a part with more padded parts under or beside it than that
+  // check enumerates the combinations of (closing_pads.h, kMaxPaddedNear).
+  uint64_t closing_too_many = 0;
+  // Solutions whose verdict by RULES.md alone is already finger_clearance or worse: the stricter
+  // stages above (padded clearance, settled push, closing) are skipped for them, since they can
+  // only block more grasps and so leave such a verdict where it is (counted in failures as by
+  // that verdict, exactly as if they had run).
+  uint64_t strict_stages_skipped = 0;
   std::string last_rejection;
 };
 
