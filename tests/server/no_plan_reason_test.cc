@@ -68,10 +68,12 @@ TEST(NoPlanReason, EachNoPlanSaysWhyInWords) {
 TEST(NoPlanReason, SolutionsTheStricterReadingsRefusedAreNamedWithTheirCounts) {
   // A no-plan outcome where the rules' stages left 3 solutions assemblable and the planner's
   // readings stricter than RULES.md refused them all (counted in failures as well, pad_cycle).
-  const json outcome = {{"solutions_examined", 10},
-                        {"failures", {{"finger_clearance", 7}, {"pad_cycle", 1}, {"support", 2}}},
-                        {"stricter_refused",
-                         {{"padded_conflict", 1}, {"unsettled_push", 1}, {"unstable_closing", 1}}}};
+  // Unsigned, as the stored outcome reads back from its JSON text.
+  const json outcome = {
+      {"solutions_examined", 10u},
+      {"failures", {{"finger_clearance", 7u}, {"pad_cycle", 1u}, {"support", 2u}}},
+      {"stricter_refused",
+       {{"padded_conflict", 1u}, {"unsettled_push", 1u}, {"unstable_closing", 1u}}}};
   const std::string why = api::no_plan_reason(outcome);
   EXPECT_NE(why.find("3 solutions legal by RULES.md alone were refused by the planner's stricter "
                      "readings (padded_conflict 1, unsettled_push 1, unstable_closing 1)"),
@@ -80,7 +82,7 @@ TEST(NoPlanReason, SolutionsTheStricterReadingsRefusedAreNamedWithTheirCounts) {
   // Without such refusals the words do not mention them.
   json plain = outcome;
   plain["stricter_refused"] = {
-      {"padded_conflict", 0}, {"unsettled_push", 0}, {"unstable_closing", 0}};
+      {"padded_conflict", 0u}, {"unsettled_push", 0u}, {"unstable_closing", 0u}};
   EXPECT_EQ(api::no_plan_reason(plain).find("stricter"), std::string::npos)
       << api::no_plan_reason(plain);
   plain.erase("stricter_refused");
