@@ -145,7 +145,7 @@ namespace {
 
 TEST(AssignPads, RecomputesFromFinalCellsAndRefusesCycles) {
   Plan plan;
-  for (Cells c : {Cells{{0, 0, 0}}, Cells{{1, 0, 0}}, Cells{{1, 1, 0}}}) {
+  for (const Cells& c : {Cells{{0, 0, 0}}, Cells{{1, 0, 0}}, Cells{{1, 1, 0}}}) {
     Step s;
     s.final_cells = c;
     s.pad_x = s.pad_y = 7;
@@ -156,8 +156,8 @@ TEST(AssignPads, RecomputesFromFinalCellsAndRefusesCycles) {
   EXPECT_EQ(plan.steps[2].pad_x, 0);
   EXPECT_EQ(plan.steps[2].pad_y, 1);
   Plan hooked;
-  for (Cells c : {Cells{{0, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}, {2, 0, 0}},
-                  Cells{{1, 0, 0}, {1, -1, 0}, {2, -1, 0}, {3, -1, 0}, {3, 0, 0}}}) {
+  for (const Cells& c : {Cells{{0, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}, {2, 0, 0}},
+                         Cells{{1, 0, 0}, {1, -1, 0}, {2, -1, 0}, {3, -1, 0}, {3, 0, 0}}}) {
     Step s;
     s.final_cells = c;
     s.pad_x = 5;

@@ -376,6 +376,8 @@ Verdict verdict_pass(const SolutionModel& m, int max_m, bool allow_push, int thr
     next.clear();
     const bool last = depth == m.n - 1;
     for (PartMask s : layer) {
+      // A level in -1..127 kept as int8_t (-1: unseen), widened as the signed value it is.
+      // NOLINTNEXTLINE(bugprone-signed-char-misuse)
       int vs = value.get(s);
       if (some_part_dead(m, s, dead_rule, can_push, need, st)) {
         ++st->dead_part_prunes;
@@ -400,7 +402,7 @@ Verdict verdict_pass(const SolutionModel& m, int max_m, bool allow_push, int thr
         int vt = std::min(vs, e.level);
         if (vt < threshold) continue;
         PartMask t = s | bit(p);
-        int old = value.get(t);
+        int old = value.get(t);  // NOLINT(bugprone-signed-char-misuse): a level, as above
         if (old < 0)
           next.push_back(t);
         else
