@@ -62,7 +62,9 @@ json outcome_json(const PlanResult& r) {
           {"stricter_refused",
            {{"padded_conflict", r.padded_conflict},
             {"unsettled_push", r.unsettled_push},
-            {"unstable_closing", r.unstable_closing}}},
+            {"unstable_closing", r.unstable_closing},
+            // ... of those, refused unchecked (too many padded parts near one: closing_pads.h)
+            {"closing_too_many", r.closing_too_many}}},
           {"planning_s", r.seconds}};
 }
 

@@ -165,7 +165,8 @@ TEST(Http, AJobWithoutAPlanSaysWhy) {
   // solutions legal by the rules alone each refused: the cube's settled push refuses most.
   const json& stricter = good["outcome"]["stricter_refused"];
   ASSERT_TRUE(stricter.is_object()) << good["outcome"].dump();
-  for (const char* reading : {"padded_conflict", "unsettled_push", "unstable_closing"})
+  for (const char* reading :
+       {"padded_conflict", "unsettled_push", "unstable_closing", "closing_too_many"})
     EXPECT_TRUE(stricter.contains(reading) && stricter[reading].is_number_unsigned())
         << reading << " in " << stricter.dump();
   EXPECT_GT(stricter.value("unsettled_push", 0u) + stricter.value("padded_conflict", 0u), 0u)
