@@ -12,6 +12,8 @@ namespace somaplan::detail {
 
 // True when this build has the AVX2 path and the CPU it runs on supports it.
 bool avx2_available();
+// ... and POPCNT and BMI1 too (the bit-column search is compiled for all three).
+bool columns_available();
 
 // A whole live list narrowed in one call (narrow() in solver.cc, for one-word boards): kind k
 // is entries [begin[k], begin[k+1]) of masks and ids, ascending ids within a kind; a kind with
@@ -43,6 +45,14 @@ constexpr int kCountCap = 1 << kCountSlices;
 // kCountCap and more where out[kCountSlices] (sat) is set (then the slices are meaningless).
 // Reads up to three masks past n (ignored), as narrow_kinds_avx2 does.
 void count_cover_avx2(const uint64_t* masks, uint32_t n, uint64_t out[kCountSlices + 1]);
+
+// Bit columns (solver.cc): a live list of n <= kColumnEntries placements, transposed once.
+// col[x * kColumnWords + w] gets bit j set when masks[64 w + j] (j < n - 64 w) covers cubicle x,
+// for the words w < ceil(n / 64); later words are left as they were (the caller masks them).
+// Reads only masks[0, n). Requires avx2_available().
+constexpr int kColumnWords = 8;
+constexpr uint32_t kColumnEntries = 64 * kColumnWords;
+void transpose_columns_avx2(const uint64_t* masks, uint32_t n, uint64_t* col);
 
 // Adds two bit-sliced counts as count_cover_avx2 writes them (saturating at kCountCap).
 inline void add_sliced(uint64_t a[kCountSlices + 1], const uint64_t b[kCountSlices + 1]) {

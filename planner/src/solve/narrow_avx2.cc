@@ -46,6 +46,12 @@ bool avx2_available() {
   return yes;
 }
 
+bool columns_available() {
+  static const bool yes =
+      avx2_available() && __builtin_cpu_supports("popcnt") && __builtin_cpu_supports("bmi");
+  return yes;
+}
+
 // Lanes [0, valid) of a group of four: the last group of a range is masked rather than finished
 // by a scalar loop (the ranges are short: one kind's live placements, often a few dozen).
 static inline __attribute__((target("avx2"))) __m256i first_lanes(uint32_t valid) {
@@ -154,7 +160,74 @@ __attribute__((target("avx2,popcnt"))) void count_cover_avx2(const uint64_t* mas
   for (int s = 0; s <= kCountSlices; ++s) out[s] = total[s];
 }
 
+// One round of the 64 x 64 bit transpose below on rows held four to a register: rows k and
+// k + j (j >= 4, so registers g and g + j / 4) swap the off-diagonal halves of their 2j x 2j
+// block.
+template <int j>
+static inline __attribute__((target("avx2"), always_inline)) void transpose_round(__m256i* r,
+                                                                                  uint64_t half) {
+  const __m256i m = _mm256_set1_epi64x(static_cast<long long>(half));
+  constexpr int d = j / 4;
+#pragma GCC unroll 16
+  for (int g = 0; g < 16; ++g) {
+    if (g & d) continue;
+    const __m256i t = _mm256_and_si256(_mm256_xor_si256(_mm256_srli_epi64(r[g], j), r[g + d]), m);
+    r[g + d] = _mm256_xor_si256(r[g + d], t);
+    r[g] = _mm256_xor_si256(r[g], _mm256_slli_epi64(t, j));
+  }
+}
+
+// A 64 x 64 bit matrix transposed (in[r] bit c becomes out[c] bit r): six rounds, each swapping
+// the off-diagonal halves of every 2j x 2j block (Hacker's Delight, 7-3). Rounds with j >= 4
+// pair whole registers; j = 2 and 1 pair lanes inside one register.
+static inline __attribute__((target("avx2"), always_inline)) void transpose64(const uint64_t* in,
+                                                                              uint64_t* out) {
+  __m256i r[16];
+#pragma GCC unroll 16
+  for (int g = 0; g < 16; ++g) r[g] = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in) + g);
+  transpose_round<32>(r, 0x00000000FFFFFFFFull);
+  transpose_round<16>(r, 0x0000FFFF0000FFFFull);
+  transpose_round<8>(r, 0x00FF00FF00FF00FFull);
+  transpose_round<4>(r, 0x0F0F0F0F0F0F0F0Full);
+  const __m256i m2 = _mm256_set1_epi64x(0x3333333333333333ll);
+  const __m256i m1 = _mm256_set1_epi64x(0x5555555555555555ll);
+#pragma GCC unroll 16
+  for (int g = 0; g < 16; ++g) {
+    __m256i x = r[g];
+    // j = 2: lanes (0, 2) and (1, 3); the low rows are lanes 0 and 1.
+    __m256i y = _mm256_permute4x64_epi64(x, 0x4E);
+    __m256i lo = _mm256_blend_epi32(x, y, 0xF0), hi = _mm256_blend_epi32(y, x, 0xF0);
+    __m256i t = _mm256_and_si256(_mm256_xor_si256(_mm256_srli_epi64(lo, 2), hi), m2);
+    x = _mm256_xor_si256(x, _mm256_blend_epi32(_mm256_slli_epi64(t, 2), t, 0xF0));
+    // j = 1: lanes (0, 1) and (2, 3); the low rows are lanes 0 and 2.
+    y = _mm256_permute4x64_epi64(x, 0xB1);
+    lo = _mm256_blend_epi32(x, y, 0xCC);
+    hi = _mm256_blend_epi32(y, x, 0xCC);
+    t = _mm256_and_si256(_mm256_xor_si256(_mm256_srli_epi64(lo, 1), hi), m1);
+    x = _mm256_xor_si256(x, _mm256_blend_epi32(_mm256_slli_epi64(t, 1), t, 0xCC));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out) + g, x);
+  }
+}
+
+__attribute__((target("avx2"))) void transpose_columns_avx2(const uint64_t* masks, uint32_t n,
+                                                            uint64_t* col) {
+  alignas(32) uint64_t rows[64], cols[64];
+  for (uint32_t w = 0; 64 * w < n; ++w) {
+    const uint32_t here = std::min<uint32_t>(64, n - 64 * w);
+    std::copy(masks + 64 * w, masks + 64 * w + here, rows);
+    std::fill(rows + here, rows + 64, uint64_t{0});
+    transpose64(rows, cols);
+    for (int x = 0; x < 64; ++x) col[x * kColumnWords + w] = cols[x];
+  }
+}
+
 #else
+
+bool columns_available() {
+  return false;
+}
+
+void transpose_columns_avx2(const uint64_t*, uint32_t, uint64_t*) {}  // never called (no AVX2)
 
 bool avx2_available() {
   return false;

@@ -12,9 +12,11 @@
 //    walled-off region check.
 // Work is counted in nodes (states entered) and mems (placement-fit tests).
 #include <algorithm>
+#include <bit>
 #include <bitset>
 #include <cassert>
 #include <chrono>
+#include <cstdlib>
 #include <mutex>
 #include <numeric>
 #include <thread>
@@ -24,6 +26,11 @@
 #include "placements.h"
 #include "somaplan/core/errors.h"
 #include "somaplan/solve/solver.h"
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SOMAPLAN_BIT_COLUMNS 1
+#include <immintrin.h>
+#endif
 
 namespace somaplan {
 
@@ -108,6 +115,9 @@ class Search {
     live_ = options.live_placements;
     fewest_ = live_ && options.fewest_live_options;
     simd_ = live_ && W == 1 && options.simd && detail::avx2_available();
+    columns_ = simd_ && options.bit_columns && detail::columns_available();
+    if (const char* e = std::getenv("SOMAPLAN_COLUMN_ENTRIES"))
+      column_entries_ = std::min<uint32_t>(std::atoi(e), detail::kColumnEntries);
     if (live_) {
       // The root's live list: every placement, grouped by kind, ascending ids within a kind (so
       // the placements anchored at one cubicle keep the source's kind-then-orientation order).
@@ -203,6 +213,15 @@ class Search {
     l.children.resize(l.size() + kSlack);
   }
 
+  // Bit columns (see columns_subtree): a list of at most kColumnEntries entries, transposed.
+  struct Columns {
+    alignas(32) uint64_t col[64][detail::kColumnWords];   // entries covering each cubicle
+    alignas(32) uint64_t kind[64][detail::kColumnWords];  // entries of each kind (<= 64 kinds)
+    uint8_t kind_words[64][2];        // per kind, the words [first, end) its entries occupy
+    const uint64_t* masks = nullptr;  // the list's (the subtree root's level, left unchanged)
+    const uint32_t* ids = nullptr;
+  };
+
   // One per thread, each on its own cache lines: the counters change at every node, and two
   // workers sharing a line made two threads slower than one.
   struct alignas(64) Worker {
@@ -221,11 +240,14 @@ class Search {
     // floor[k] are excluded, so the copies are placed in increasing id order (each set of
     // placements of the kind is then found once, by its least id).
     std::vector<uint32_t> floor;
-    std::vector<int> stack;     // placement index per depth
-    std::vector<Level> levels;  // live search: the live list per depth
+    std::vector<int> stack;            // placement index per depth
+    std::vector<Level> levels;         // live search: the live list per depth
+    std::vector<Columns> columns;      // bit columns: the subtree's (one, made on first use)
+    std::vector<uint32_t> kind_count;  // bit columns: per depth and kind, live entries
     const std::vector<int>* stabilizer = nullptr;
     uint64_t nodes = 0, tried = 0, region_checks = 0, region_prunes = 0, solutions = 0;
     uint64_t dead_cells = 0, dead_parts = 0, part_branches = 0, sealed_pockets = 0;
+    uint64_t column_subtrees = 0;
     uint64_t unflushed_nodes = 0;
   };
 
@@ -239,6 +261,7 @@ class Search {
     stats_.dead_parts += w.dead_parts;
     stats_.part_branches += w.part_branches;
     stats_.sealed_pockets += w.sealed_pockets;
+    stats_.column_subtrees += w.column_subtrees;
   }
 
   // ---- Root tasks -------------------------------------------------------------------------
@@ -757,10 +780,289 @@ class Search {
       leaf(w, depth);
       return;
     }
+    if constexpr (W == 1) {
+      if (columns_ && w.levels[depth].size() <= column_entries_) {
+        columns_subtree(w, depth, occupied);
+        return;
+      }
+    }
     for_each_child(w, depth, occupied, [&](uint32_t id, const Mask& next) {
       w.stack[depth] = static_cast<int>(id);
       dfs_live(w, depth + 1, next);
     });
+  }
+
+  // ---- Bit columns (options.bit_columns) ---------------------------------------------------
+  //
+  // Live lists halve at about every level, so narrowing a parent's list for each child costs a
+  // pass over the list per child (and a count_cover pass and a search for the children per
+  // node). Once a node's list has at most kColumnEntries entries, its subtree is searched on
+  // the list's columns instead: col[x] is the set of entries covering cubicle x, kind[k] those
+  // of kind k, transposed once for the subtree. A descendant's live list is a subset S of the
+  // entries (one 256-bit register): a child's is S minus the columns of the placement's
+  // cubicles (and of its kind when its last copy is placed, and of the entries below the floor
+  // when branching on a part). Cover counts are popcounts of col[x] & S, a dead cubicle an
+  // empty col[x] & S, a dead part a kind with too few entries in S. Entries keep the list's
+  // order, so the choices, the children's order, the cuts and the mems (the entries a list
+  // narrowing would read) are those of the lists: the same tree.
+
+  void columns_subtree(Worker& w, int depth, const Mask& occupied) {
+    const int kinds = static_cast<int>(ex_.kinds.size());
+    if (w.columns.empty()) {
+      w.columns.resize(1);
+      w.kind_count.assign(w.levels.size() * kinds + kinds, 0);
+    }
+    ++w.column_subtrees;
+    Columns& u = w.columns[0];
+    const Level& l = w.levels[depth];
+    const uint32_t n = l.size();
+    u.masks = reinterpret_cast<const uint64_t*>(l.masks.data());
+    u.ids = l.ids.data();
+    detail::transpose_columns_avx2(u.masks, n, &u.col[0][0]);
+    uint32_t* cnt = &w.kind_count[static_cast<size_t>(depth) * kinds];
+    uint64_t kinds_left = 0;
+    for (int k = 0; k < kinds; ++k) {
+      const uint32_t b = l.begin[k], e = l.begin[k + 1];
+      range_bits(b, e, u.kind[k]);
+      u.kind_words[k][0] = static_cast<uint8_t>(b / 64);
+      u.kind_words[k][1] = static_cast<uint8_t>(b < e ? (e - 1) / 64 + 1 : b / 64);
+      cnt[k] = e - b;
+      if (w.remaining[k] > 0) kinds_left |= uint64_t{1} << k;
+    }
+    alignas(32) uint64_t all[detail::kColumnWords];
+    range_bits(0, n, all);
+    // Every node below passed the dead-cubicle test; this one did unless it is the root.
+    uint64_t cover = 0;
+    for (uint32_t i = 0; i < n; ++i) cover |= u.masks[i];
+    const int least = (full_.w[0] & ~occupied.w[0] & ~cover) == 0 ? 1 : 0;
+    // Words in use: the entries' sets are no wider (later words of the columns are stale,
+    // and every set is ANDed with the live one, whose later words are zero).
+    switch ((n + 63) / 64) {
+      case 0:
+      case 1:
+        return columns_expand<1>(w, depth, occupied.w[0], all, kinds_left, least);
+      case 2:
+        return columns_expand<2>(w, depth, occupied.w[0], all, kinds_left, least);
+      case 3:
+        return columns_expand<3>(w, depth, occupied.w[0], all, kinds_left, least);
+      case 4:
+        return columns_expand<4>(w, depth, occupied.w[0], all, kinds_left, least);
+      case 5:
+      case 6:
+        return columns_expand<6>(w, depth, occupied.w[0], all, kinds_left, least);
+      default:
+        return columns_expand<8>(w, depth, occupied.w[0], all, kinds_left, least);
+    }
+  }
+
+  // Bits [b, e) of a kColumnWords-word set.
+  static void range_bits(uint32_t b, uint32_t e, uint64_t* out) {
+    for (uint32_t wd = 0; wd < static_cast<uint32_t>(detail::kColumnWords); ++wd) {
+      const uint32_t lo = std::max(b, 64 * wd), hi = std::min(e, 64 * wd + 64);
+      out[wd] = lo >= hi ? 0
+                         : (hi - lo == 64 ? ~uint64_t{0} : ((uint64_t{1} << (hi - lo)) - 1))
+                               << (lo - 64 * wd);
+    }
+  }
+
+  // The number of entries in a & b, and whether there is one, for sets of Words words (read
+  // in whole registers of four: words up to the next multiple of four must be readable, and
+  // zero in one of them).
+  template <int Words>
+  __attribute__((target("avx2,popcnt,bmi"))) static int count_and(const uint64_t* a,
+                                                                  const uint64_t* b) {
+    if constexpr (Words <= 4) {
+      int c = 0;
+      for (int i = 0; i < Words; ++i) c += std::popcount(a[i] & b[i]);
+      return c;
+    } else {
+      // Two registers: the bytes' bit counts by nibble lookup (Mula), summed once.
+      const __m256i lookup = _mm256_setr_epi8(0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4, 0, 1,
+                                              1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4);
+      const __m256i low = _mm256_set1_epi8(0x0f);
+      const __m256i x0 = _mm256_and_si256(load256(a), load256(b));
+      const __m256i x1 = _mm256_and_si256(load256(a + 4), load256(b + 4));
+      const __m256i n0 = _mm256_add_epi8(
+          _mm256_shuffle_epi8(lookup, _mm256_and_si256(x0, low)),
+          _mm256_shuffle_epi8(lookup, _mm256_and_si256(_mm256_srli_epi16(x0, 4), low)));
+      const __m256i n1 = _mm256_add_epi8(
+          _mm256_shuffle_epi8(lookup, _mm256_and_si256(x1, low)),
+          _mm256_shuffle_epi8(lookup, _mm256_and_si256(_mm256_srli_epi16(x1, 4), low)));
+      const __m256i sums = _mm256_sad_epu8(_mm256_add_epi8(n0, n1), _mm256_setzero_si256());
+      const __m128i h =
+          _mm_add_epi64(_mm256_castsi256_si128(sums), _mm256_extracti128_si256(sums, 1));
+      return static_cast<int>(_mm_cvtsi128_si64(h) + _mm_extract_epi64(h, 1));
+    }
+  }
+  template <int Words>
+  __attribute__((target("avx2,popcnt,bmi"))) static bool meets(const uint64_t* a,
+                                                               const uint64_t* b) {
+    if constexpr (Words <= 4) {
+      return !_mm256_testz_si256(load256(a), load256(b));
+    } else {
+      return !_mm256_testz_si256(_mm256_or_si256(_mm256_and_si256(load256(a), load256(b)),
+                                                 _mm256_and_si256(load256(a + 4), load256(b + 4))),
+                                 _mm256_set1_epi64x(-1));
+    }
+  }
+  __attribute__((target("avx2"))) static __m256i load256(const uint64_t* p) {
+    return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+  }
+
+  template <int Words>
+  __attribute__((target("avx2,popcnt,bmi"))) void columns_node(Worker& w, int depth,
+                                                               uint64_t occupied,
+                                                               const uint64_t* live,
+                                                               uint64_t kinds_left) {
+    ++w.nodes;
+    if (budget_ != 0 && w.nodes > budget_) {  // the small-tree trial ran over
+      stop_.store(true);
+      return;
+    }
+    if (++w.unflushed_nodes >= kPollInterval) poll(w);
+    if (occupied == full_.w[0]) {
+      leaf(w, depth);
+      return;
+    }
+    columns_expand<Words>(w, depth, occupied, live, kinds_left, 1);
+  }
+
+  // The node at depth with live set `live`: choose as choose() does, then each child as
+  // for_each_child() and narrow() would, on the columns. kinds_left: the kinds with parts left.
+  // least: no empty cubicle has fewer live entries (1 when the node passed the dead-cubicle
+  // test), so the search for the fewest may stop there. Words: the words of the sets in use.
+  template <int Words>
+  __attribute__((target("avx2,popcnt,bmi"))) void columns_expand(Worker& w, int depth,
+                                                                 uint64_t occupied,
+                                                                 const uint64_t* live,
+                                                                 uint64_t kinds_left, int least) {
+    const Columns& u = w.columns[0];
+    const int kinds = static_cast<int>(ex_.kinds.size());
+    const uint32_t* cnt = &w.kind_count[static_cast<size_t>(depth) * kinds];
+    uint32_t* next_cnt = &w.kind_count[static_cast<size_t>(depth + 1) * kinds];
+    const uint64_t full = full_.w[0];
+    const uint64_t empty = full & ~occupied;
+    int cell = -1, kind = -1;
+    if (!fewest_) {
+      cell = std::countr_zero(empty);
+    } else {
+      const int cap = options_.exact_counts_to_16 ? detail::kCountCap : detail::kCountCap / 2;
+      int best = cap + 1;
+      for (uint64_t e = empty; e; e &= e - 1) {
+        const int x = std::countr_zero(e);
+        const int v = std::min(cap, count_and<Words>(u.col[x], live));
+        if (v < best) {
+          best = v;
+          cell = x;
+          if (v <= least) break;
+        }
+      }
+      if (options_.branch_on_parts) {
+        for (uint64_t ks = kinds_left; ks; ks &= ks - 1) {
+          const int k = std::countr_zero(ks);
+          const int64_t options = int64_t{w.remaining[k]} * cnt[k];
+          if (options < best) {
+            best = static_cast<int>(options);
+            kind = k;
+          }
+        }
+        if (kind >= 0) {
+          cell = -1;
+          ++w.part_branches;
+        }
+      }
+    }
+    const uint64_t* from = cell >= 0 ? u.col[cell] : u.kind[kind];
+    uint64_t children[Words];
+    for (int i = 0; i < Words; ++i) children[i] = from[i] & live[i];
+    for (int wd = 0; wd < Words; ++wd) {
+      for (uint64_t b = children[wd]; b; b &= b - 1) {
+        const uint32_t i = 64 * wd + std::countr_zero(b);
+        const uint32_t id = u.ids[i];
+        const int k = kind_of_[id];
+        const uint64_t m = u.masks[i];
+        Mask next;
+        next.w[0] = occupied | m;
+        const uint32_t saved_floor = w.floor[k];
+        --w.remaining[k];
+        if (kind >= 0) w.floor[k] = id + 1;
+        if (!sealed_pocket(w, id, next)) {
+          // The child's live set: S minus every entry meeting the placement, ...
+          uint64_t kill[Words] = {};
+          for (uint64_t c = m; c; c &= c - 1) {
+            const uint64_t* col = u.col[std::countr_zero(c)];
+            for (int j = 0; j < Words; ++j) kill[j] |= col[j];
+          }
+          // ... minus its kind when no copy is left, ...
+          uint64_t next_kinds = kinds_left;
+          if (w.remaining[k] == 0) {
+            next_kinds &= ~(uint64_t{1} << k);
+            for (int j = 0; j < Words; ++j) kill[j] |= u.kind[k][j];
+          }
+          // ... minus, for a part branch, the kind's entries up to this one (the floor).
+          uint64_t below[detail::kColumnWords] = {};
+          if (kind >= 0) {
+            range_bits(0, i + 1, below);
+            for (int j = 0; j < Words; ++j) {
+              below[j] &= u.kind[k][j];
+              kill[j] |= below[j];
+            }
+          }
+          alignas(32) uint64_t live2[detail::kColumnWords];
+          for (int j = 0; j < Words; ++j) live2[j] = live[j] & ~kill[j];
+          for (int j = Words; j < (Words + 3) / 4 * 4; ++j) live2[j] = 0;
+          // Dead part, in kind order as narrow() finds it (mems: what it would have read).
+          bool dead = false;
+          uint64_t read = 0;
+          for (uint64_t ks = next_kinds; ks; ks &= ks - 1) {
+            const int k2 = std::countr_zero(ks);
+            uint32_t r = cnt[k2];
+            if (kind >= 0 && k2 == k) {
+              for (int j = 0; j < Words; ++j) r -= std::popcount(live[j] & below[j]);
+            }
+            read += r;
+            uint32_t c2 = 0;
+            for (int j = u.kind_words[k2][0], end = std::min<int>(Words, u.kind_words[k2][1]);
+                 j < end; ++j) {
+              c2 += std::popcount(live2[j] & u.kind[k2][j]);
+            }
+            next_cnt[k2] = c2;
+            if (c2 < static_cast<uint32_t>(w.remaining[k2])) {
+              dead = true;
+              break;
+            }
+          }
+          w.tried += read;
+          if (dead) {
+            ++w.dead_parts;
+          } else {
+            // The cubicles next to the placement first: a dead one is most often there.
+            const uint64_t left = full & ~next.w[0];
+            const uint64_t near = left & halo_[id].w[0];
+            for (uint64_t e = near; e; e &= e - 1) {
+              if (!meets<Words>(u.col[std::countr_zero(e)], live2)) {
+                dead = true;
+                break;
+              }
+            }
+            for (uint64_t e = dead ? 0 : left & ~near; e; e &= e - 1) {
+              if (!meets<Words>(u.col[std::countr_zero(e)], live2)) {
+                dead = true;
+                break;
+              }
+            }
+            if (dead) ++w.dead_cells;
+          }
+          if (!dead && (!options_.check_walled_off_regions || regions_fillable(w, next))) {
+            w.stack[depth] = static_cast<int>(id);
+            columns_node<Words>(w, depth + 1, next.w[0], live2, next_kinds);
+          }
+        }
+        w.floor[k] = saved_floor;
+        ++w.remaining[k];
+        if (stop_.load(std::memory_order_relaxed)) return;
+      }
+    }
   }
 
   // ---- The source's search ----------------------------------------------------------------
@@ -980,10 +1282,12 @@ class Search {
   SolveControl* control_;
   const SolutionSink& sink_;
 
-  bool live_ = false;             // the live search (options.live_placements)
-  bool fewest_ = false;           // ... branching on the fewest live options
-  bool simd_ = false;             // ... narrowing with AVX2 (one-word boards)
-  Level root_;                    // the live list of the empty board
+  bool live_ = false;     // the live search (options.live_placements)
+  bool fewest_ = false;   // ... branching on the fewest live options
+  bool simd_ = false;     // ... narrowing with AVX2 (one-word boards)
+  bool columns_ = false;  // ... and short lists' subtrees on bit columns
+  uint32_t column_entries_ = detail::kColumnEntries;  // ... of at most this many entries
+  Level root_;                                        // the live list of the empty board
   std::vector<Level> snapshots_;  // per task of the live split: its live list, or none
   uint64_t budget_ = 0;           // nodes allowed during the small-tree trial; 0 = no limit
   std::vector<Mask> halo_;        // per placement: the cubicles face-adjacent to it, outside it

@@ -83,6 +83,12 @@ struct SolverOptions {
   // The live-list narrowing with AVX2 where the CPU has it (checked at run time); the scalar
   // path gives the same lists, so every count is the same.
   bool simd = true;
+  // With simd, on one-word boards: a node whose live list has at most 256 placements searches
+  // its subtree on the list's bit columns (per cubicle, the set of entries covering it,
+  // transposed once): each descendant's list is a 256-bit subset, narrowed by AND-NOT of the
+  // columns of the placement's cubicles, and cover counts are popcounts. The same tree, node
+  // for node, with the same counts (mems included) as the lists it replaces.
+  bool bit_columns = true;
 
   int threads = 2;
   // Tasks the tree is split into for threads > 1 (at least; a level is split whole).
@@ -123,6 +129,7 @@ struct SolveStats {
   uint64_t sealed_pockets = 0;     // ... a pocket of 1 or 2 empty cubicles sealed in (cheap test)
   uint64_t part_branches = 0;      // nodes that branched on a part rather than a cubicle
   uint64_t tasks = 0;              // units of parallel work the tree was split into
+  uint64_t column_subtrees = 0;    // subtrees searched on bit columns (options.bit_columns)
   bool simd_used = false;          // the AVX2 narrowing ran
   uint64_t solutions = 0;          // solutions found (in distinct mode: classes)
   uint64_t placements = 0;         // placements precomputed inside the target
