@@ -50,7 +50,7 @@ void count_cover_avx2(const uint64_t* masks, uint32_t n, uint64_t out[kCountSlic
 // col[x * kColumnWords + w] gets bit j set when masks[64 w + j] (j < n - 64 w) covers cubicle x,
 // for the words w < ceil(n / 64); later words are left as they were (the caller masks them).
 // Reads only masks[0, n). Requires avx2_available().
-constexpr int kColumnWords = 8;
+constexpr int kColumnWords = 12;
 constexpr uint32_t kColumnEntries = 64 * kColumnWords;
 void transpose_columns_avx2(const uint64_t* masks, uint32_t n, uint64_t* col);
 

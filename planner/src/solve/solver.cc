@@ -16,7 +16,6 @@
 #include <bitset>
 #include <cassert>
 #include <chrono>
-#include <cstdlib>
 #include <mutex>
 #include <numeric>
 #include <thread>
@@ -116,8 +115,6 @@ class Search {
     fewest_ = live_ && options.fewest_live_options;
     simd_ = live_ && W == 1 && options.simd && detail::avx2_available();
     columns_ = simd_ && options.bit_columns && detail::columns_available();
-    if (const char* e = std::getenv("SOMAPLAN_COLUMN_ENTRIES"))
-      column_entries_ = std::min<uint32_t>(std::atoi(e), detail::kColumnEntries);
     if (live_) {
       // The root's live list: every placement, grouped by kind, ascending ids within a kind (so
       // the placements anchored at one cubicle keep the source's kind-then-orientation order).
@@ -598,7 +595,7 @@ class Search {
   // made): an empty cubicle next to it with no empty neighbour, or two such cubicles sealed in
   // together, when every part is larger. Narrowing would find them dead too, at the cost of a
   // pass over the live list.
-  bool sealed_pocket(Worker& w, uint32_t id, const Mask& occupied) {
+  __attribute__((always_inline)) bool sealed_pocket(Worker& w, uint32_t id, const Mask& occupied) {
     if (!options_.sealed_pocket_cut || smallest_part_ < 2) return false;
     const Mask empty = full_.and_not(occupied);
     Mask around = halo_[id] & empty;
@@ -781,7 +778,7 @@ class Search {
       return;
     }
     if constexpr (W == 1) {
-      if (columns_ && w.levels[depth].size() <= column_entries_) {
+      if (columns_ && w.levels[depth].size() <= detail::kColumnEntries) {
         columns_subtree(w, depth, occupied);
         return;
       }
@@ -850,14 +847,17 @@ class Search {
       case 5:
       case 6:
         return columns_expand<6>(w, depth, occupied.w[0], all, kinds_left, least);
-      default:
+      case 7:
+      case 8:
         return columns_expand<8>(w, depth, occupied.w[0], all, kinds_left, least);
+      default:
+        return columns_expand<12>(w, depth, occupied.w[0], all, kinds_left, least);
     }
   }
 
   // Bits [b, e) of a kColumnWords-word set.
-  static void range_bits(uint32_t b, uint32_t e, uint64_t* out) {
-    for (uint32_t wd = 0; wd < static_cast<uint32_t>(detail::kColumnWords); ++wd) {
+  static void range_bits(uint32_t b, uint32_t e, uint64_t* out, int words = detail::kColumnWords) {
+    for (uint32_t wd = 0; wd < static_cast<uint32_t>(words); ++wd) {
       const uint32_t lo = std::max(b, 64 * wd), hi = std::min(e, 64 * wd + 64);
       out[wd] = lo >= hi ? 0
                          : (hi - lo == 64 ? ~uint64_t{0} : ((uint64_t{1} << (hi - lo)) - 1))
@@ -876,19 +876,18 @@ class Search {
       for (int i = 0; i < Words; ++i) c += std::popcount(a[i] & b[i]);
       return c;
     } else {
-      // Two registers: the bytes' bit counts by nibble lookup (Mula), summed once.
+      // Whole registers: the bytes' bit counts by nibble lookup (Mula), summed once.
       const __m256i lookup = _mm256_setr_epi8(0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4, 0, 1,
                                               1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4);
       const __m256i low = _mm256_set1_epi8(0x0f);
-      const __m256i x0 = _mm256_and_si256(load256(a), load256(b));
-      const __m256i x1 = _mm256_and_si256(load256(a + 4), load256(b + 4));
-      const __m256i n0 = _mm256_add_epi8(
-          _mm256_shuffle_epi8(lookup, _mm256_and_si256(x0, low)),
-          _mm256_shuffle_epi8(lookup, _mm256_and_si256(_mm256_srli_epi16(x0, 4), low)));
-      const __m256i n1 = _mm256_add_epi8(
-          _mm256_shuffle_epi8(lookup, _mm256_and_si256(x1, low)),
-          _mm256_shuffle_epi8(lookup, _mm256_and_si256(_mm256_srli_epi16(x1, 4), low)));
-      const __m256i sums = _mm256_sad_epu8(_mm256_add_epi8(n0, n1), _mm256_setzero_si256());
+      __m256i bytes = _mm256_setzero_si256();
+      for (int r = 0; r < (Words + 3) / 4; ++r) {
+        const __m256i x = _mm256_and_si256(load256(a + 4 * r), load256(b + 4 * r));
+        bytes = _mm256_add_epi8(bytes, _mm256_shuffle_epi8(lookup, _mm256_and_si256(x, low)));
+        bytes = _mm256_add_epi8(
+            bytes, _mm256_shuffle_epi8(lookup, _mm256_and_si256(_mm256_srli_epi16(x, 4), low)));
+      }
+      const __m256i sums = _mm256_sad_epu8(bytes, _mm256_setzero_si256());
       const __m128i h =
           _mm_add_epi64(_mm256_castsi256_si128(sums), _mm256_extracti128_si256(sums, 1));
       return static_cast<int>(_mm_cvtsi128_si64(h) + _mm_extract_epi64(h, 1));
@@ -897,13 +896,11 @@ class Search {
   template <int Words>
   __attribute__((target("avx2,popcnt,bmi"))) static bool meets(const uint64_t* a,
                                                                const uint64_t* b) {
-    if constexpr (Words <= 4) {
-      return !_mm256_testz_si256(load256(a), load256(b));
-    } else {
-      return !_mm256_testz_si256(_mm256_or_si256(_mm256_and_si256(load256(a), load256(b)),
-                                                 _mm256_and_si256(load256(a + 4), load256(b + 4))),
-                                 _mm256_set1_epi64x(-1));
+    __m256i any = _mm256_and_si256(load256(a), load256(b));
+    for (int r = 1; r < (Words + 3) / 4; ++r) {
+      any = _mm256_or_si256(any, _mm256_and_si256(load256(a + 4 * r), load256(b + 4 * r)));
     }
+    return !_mm256_testz_si256(any, any);
   }
   __attribute__((target("avx2"))) static __m256i load256(const uint64_t* p) {
     return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
@@ -1000,12 +997,14 @@ class Search {
             for (int j = 0; j < Words; ++j) kill[j] |= u.kind[k][j];
           }
           // ... minus, for a part branch, the kind's entries up to this one (the floor).
-          uint64_t below[detail::kColumnWords] = {};
+          uint32_t below_floor = 0;  // live entries of the kind it drops
           if (kind >= 0) {
-            range_bits(0, i + 1, below);
+            uint64_t below[Words];
+            range_bits(0, i + 1, below, Words);
             for (int j = 0; j < Words; ++j) {
               below[j] &= u.kind[k][j];
               kill[j] |= below[j];
+              below_floor += std::popcount(live[j] & below[j]);
             }
           }
           alignas(32) uint64_t live2[detail::kColumnWords];
@@ -1017,9 +1016,7 @@ class Search {
           for (uint64_t ks = next_kinds; ks; ks &= ks - 1) {
             const int k2 = std::countr_zero(ks);
             uint32_t r = cnt[k2];
-            if (kind >= 0 && k2 == k) {
-              for (int j = 0; j < Words; ++j) r -= std::popcount(live[j] & below[j]);
-            }
+            if (k2 == k) r -= below_floor;
             read += r;
             uint32_t c2 = 0;
             for (int j = u.kind_words[k2][0], end = std::min<int>(Words, u.kind_words[k2][1]);
@@ -1282,12 +1279,11 @@ class Search {
   SolveControl* control_;
   const SolutionSink& sink_;
 
-  bool live_ = false;     // the live search (options.live_placements)
-  bool fewest_ = false;   // ... branching on the fewest live options
-  bool simd_ = false;     // ... narrowing with AVX2 (one-word boards)
-  bool columns_ = false;  // ... and short lists' subtrees on bit columns
-  uint32_t column_entries_ = detail::kColumnEntries;  // ... of at most this many entries
-  Level root_;                                        // the live list of the empty board
+  bool live_ = false;             // the live search (options.live_placements)
+  bool fewest_ = false;           // ... branching on the fewest live options
+  bool simd_ = false;             // ... narrowing with AVX2 (one-word boards)
+  bool columns_ = false;          // ... and short lists' subtrees on bit columns
+  Level root_;                    // the live list of the empty board
   std::vector<Level> snapshots_;  // per task of the live split: its live list, or none
   uint64_t budget_ = 0;           // nodes allowed during the small-tree trial; 0 = no limit
   std::vector<Mask> halo_;        // per placement: the cubicles face-adjacent to it, outside it
