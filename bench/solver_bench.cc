@@ -227,6 +227,11 @@ void BM_CubeLiveAblation_TwoWords(benchmark::State& s) {
   o.one_word_fast_path = false;
   run(s, "cube", SolveMode::count, o);
 }
+void BM_CubeLiveAblation_NoBitColumns(benchmark::State& s) {
+  SolverOptions o = with(1, false);
+  o.bit_columns = false;
+  run(s, "cube", SolveMode::count, o);
+}
 
 // The first solution of the Bedlam cube, and (filtered in by name) all 19186 classes: the
 // source's search as the baseline (about 100 s), today's on 2 threads and on 1.
@@ -282,6 +287,11 @@ void BM_BedlamAblation_TwoWords(benchmark::State& s) {
   o.one_word_fast_path = false;
   run(s, "bedlam", SolveMode::distinct, o);
 }
+void BM_BedlamAblation_NoBitColumns(benchmark::State& s) {
+  SolverOptions o = with(2);
+  o.bit_columns = false;  // every node narrows lists (the AVX2 path)
+  run(s, "bedlam", SolveMode::distinct, o);
+}
 void BM_BedlamAblation_NoSealedPockets(benchmark::State& s) {
   SolverOptions o = with(2);
   o.sealed_pocket_cut = false;
@@ -331,6 +341,7 @@ BENCHMARK(BM_CubeLiveAblation_NoPartBranching)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CubeLiveAblation_WithRegions)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CubeLiveAblation_Scalar)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CubeLiveAblation_TwoWords)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CubeLiveAblation_NoBitColumns)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BedlamFirst)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Bedlam_Baseline)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_Bedlam_Live2Threads)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
@@ -344,6 +355,7 @@ BENCHMARK(BM_BedlamAblation_NoPartBranching)
 BENCHMARK(BM_BedlamAblation_WithRegions)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_BedlamAblation_Scalar)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_BedlamAblation_TwoWords)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_BedlamAblation_NoBitColumns)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_BedlamAblation_NoSealedPockets)
     ->Unit(benchmark::kSecond)
     ->UseRealTime()

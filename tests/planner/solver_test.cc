@@ -295,6 +295,76 @@ TEST(Solver, SimdAndScalarSearchTheSameTree) {
   }
 }
 
+// The bit-column search (subtrees of short live lists on transposed lists) and the lists it
+// replaces are the same search, node for node: the same choices, cuts, mems and solutions in
+// the same order. The cube (fixed solutions, classes, the first one) and repeated parts (part
+// branches with floors), on one thread so that the order is deterministic.
+TEST(Solver, BitColumnsSearchTheSameTree) {
+  auto same = [](const Shape& shape, const PartSet& parts, SolveMode m, const std::string& what) {
+    SolverOptions a = one_thread(), b = one_thread();
+    a.expand_orbits = b.expand_orbits = false;
+    b.bit_columns = false;
+    std::vector<std::vector<int>> ka, kb;
+    auto keys = [&](std::vector<std::vector<int>>& out) {
+      return [&](const Solution& s) {
+        out.push_back(solution_key(s, shape, parts));
+        return true;
+      };
+    };
+    const SolveStats sa = solve(shape, parts, m, a, nullptr, keys(ka));
+    const SolveStats sb = solve(shape, parts, m, b, nullptr, keys(kb));
+    EXPECT_EQ(sb.column_subtrees, 0u) << what;
+    EXPECT_EQ(sa.solutions, sb.solutions) << what;
+    EXPECT_EQ(sa.nodes, sb.nodes) << what;
+    EXPECT_EQ(sa.placements_tried, sb.placements_tried) << what;
+    EXPECT_EQ(sa.dead_cells, sb.dead_cells) << what;
+    EXPECT_EQ(sa.dead_parts, sb.dead_parts) << what;
+    EXPECT_EQ(sa.sealed_pockets, sb.sealed_pockets) << what;
+    EXPECT_EQ(sa.part_branches, sb.part_branches) << what;
+    EXPECT_EQ(ka, kb) << what;
+    return sa;
+  };
+  const SolveStats all = same(box(3, 3, 3), soma_parts(), SolveMode::all, "cube all");
+  if (all.simd_used) {
+    EXPECT_GT(all.column_subtrees, 0u);  // where the CPU has AVX2
+  }
+  same(box(3, 3, 3), soma_parts(), SolveMode::distinct, "cube distinct");
+  same(box(3, 3, 3), soma_parts(), SolveMode::first, "cube first");
+  const PartSet soma = soma_parts();
+  const PartSet repeated = {soma[0], soma[0], soma[1], soma[1], soma[2], soma[2]};
+  int branched = 0;
+  for (const Shape& shape : {box(3, 2, 1), box(5, 2, 1), box(7, 2, 1), box(3, 3, 2)}) {
+    PartSet parts;
+    int vol = 0;
+    for (const Part& p : repeated) {
+      if (vol + static_cast<int>(p.cells.size()) > static_cast<int>(shape.cells.size())) break;
+      parts.push_back(p);
+      parts.back().name += std::to_string(parts.size());
+      vol += static_cast<int>(p.cells.size());
+    }
+    if (vol != static_cast<int>(shape.cells.size())) continue;
+    branched +=
+        same(shape, parts, SolveMode::all, "repeated " + std::to_string(vol)).part_branches > 0;
+  }
+  // The cube from two 3x3 plates (9 placements each, so that their kind is branched on with a
+  // copy left: the floor keeps each pair of plates from being found twice), a vee, an ell and
+  // a domino.
+  const Part plate{"plate",
+                   {{0, 0, 0},
+                    {1, 0, 0},
+                    {2, 0, 0},
+                    {0, 1, 0},
+                    {1, 1, 0},
+                    {2, 1, 0},
+                    {0, 2, 0},
+                    {1, 2, 0},
+                    {2, 2, 0}}};
+  const Part domino{"domino", {{0, 0, 0}, {1, 0, 0}}};
+  const PartSet plates = {plate, plate, soma[0], soma[1], domino};
+  branched += same(box(3, 3, 3), plates, SolveMode::all, "plates").part_branches > 0;
+  EXPECT_GT(branched, 0);  // part branches (and their floors) were exercised
+}
+
 // Exact work on the cube's 240 classes (the tree is fixed: the same on 1 and 2 threads). The
 // symmetric part with the fewest placements per orbit is restricted (fewer root subtrees) and
 // counts compare exactly to 15: 2421 nodes, against 3339 with the rules before (the old

@@ -6,7 +6,9 @@
 // the live list (Level). Two cores share everything else (tasks, leaves, orbits):
 //  - the live search (dfs_live): a node's live list is its parent's narrowed by the placement
 //    just made (narrow); a child with a dead cubicle or a dead part is cut before it exists;
-//    the node branches on the item with the fewest live options (choose);
+//    the node branches on the item with the fewest live options (choose); once a list is
+//    short (bit columns, columns_subtree), its subtree runs the same search on the list's
+//    transpose, each descendant's list a bit set;
 //  - the source's search (dfs): fill the lowest-numbered empty cubicle with each placement
 //    anchored there whose kind is still available and whose cubicles are empty, then cut by the
 //    walled-off region check.
@@ -114,7 +116,9 @@ class Search {
     live_ = options.live_placements;
     fewest_ = live_ && options.fewest_live_options;
     simd_ = live_ && W == 1 && options.simd && detail::avx2_available();
+#ifdef SOMAPLAN_BIT_COLUMNS
     columns_ = simd_ && options.bit_columns && detail::columns_available();
+#endif
     if (live_) {
       // The root's live list: every placement, grouped by kind, ascending ids within a kind (so
       // the placements anchored at one cubicle keep the source's kind-then-orientation order).
@@ -777,12 +781,14 @@ class Search {
       leaf(w, depth);
       return;
     }
+#ifdef SOMAPLAN_BIT_COLUMNS
     if constexpr (W == 1) {
       if (columns_ && w.levels[depth].size() <= detail::kColumnEntries) {
         columns_subtree(w, depth, occupied);
         return;
       }
     }
+#endif
     for_each_child(w, depth, occupied, [&](uint32_t id, const Mask& next) {
       w.stack[depth] = static_cast<int>(id);
       dfs_live(w, depth + 1, next);
@@ -803,6 +809,7 @@ class Search {
   // order, so the choices, the children's order, the cuts and the mems (the entries a list
   // narrowing would read) are those of the lists: the same tree.
 
+#ifdef SOMAPLAN_BIT_COLUMNS
   void columns_subtree(Worker& w, int depth, const Mask& occupied) {
     const int kinds = static_cast<int>(ex_.kinds.size());
     if (w.columns.empty()) {
@@ -1061,6 +1068,8 @@ class Search {
       }
     }
   }
+
+#endif  // SOMAPLAN_BIT_COLUMNS
 
   // ---- The source's search ----------------------------------------------------------------
 
