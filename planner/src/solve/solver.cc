@@ -978,8 +978,13 @@ class Search {
     }
     const uint64_t* from = cell >= 0 ? u.col[cell] : u.kind[kind];
     uint64_t children[Words];
-    for (int i = 0; i < Words; ++i) children[i] = from[i] & live[i];
-    for (int wd = 0; wd < Words; ++wd) {
+    uint32_t words = 0;  // the words with a child (a few children among up to 768 entries)
+    for (int i = 0; i < Words; ++i) {
+      children[i] = from[i] & live[i];
+      words |= static_cast<uint32_t>(children[i] != 0) << i;
+    }
+    for (; words; words &= words - 1) {
+      const int wd = std::countr_zero(words);
       for (uint64_t b = children[wd]; b; b &= b - 1) {
         const uint32_t i = 64 * wd + std::countr_zero(b);
         const uint32_t id = u.ids[i];
