@@ -216,8 +216,9 @@ class Search {
 
   // Bit columns (see columns_subtree): a list of at most kColumnEntries entries, transposed.
   struct Columns {
-    alignas(32) uint64_t col[64][detail::kColumnWords];   // entries covering each cubicle
-    alignas(32) uint64_t kind[64][detail::kColumnWords];  // entries of each kind (<= 64 kinds)
+    alignas(32) uint64_t col[64][detail::kColumnWords];  // entries covering each cubicle
+    // Entries of each kind (<= 64 kinds), and a zero word past the last (see kind_words).
+    alignas(32) uint64_t kind[64][detail::kColumnWords + 1];
     uint8_t kind_words[64][2];        // per kind, the words [first, end) its entries occupy
     const uint64_t* masks = nullptr;  // the list's (the subtree root's level, left unchanged)
     const uint32_t* ids = nullptr;
@@ -828,7 +829,9 @@ class Search {
     for (int k = 0; k < kinds; ++k) {
       const uint32_t b = l.begin[k], e = l.begin[k + 1];
       range_bits(b, e, u.kind[k]);
-      u.kind_words[k][0] = static_cast<uint8_t>(b / 64);
+      u.kind[k][detail::kColumnWords] = 0;
+      u.kind_words[k][0] =
+          static_cast<uint8_t>(std::min<uint32_t>(b / 64, detail::kColumnWords - 1));
       u.kind_words[k][1] = static_cast<uint8_t>(b < e ? (e - 1) / 64 + 1 : b / 64);
       cnt[k] = e - b;
       if (w.remaining[k] > 0) kinds_left |= uint64_t{1} << k;
@@ -1019,9 +1022,9 @@ class Search {
               below_floor += std::popcount(live[j] & below[j]);
             }
           }
-          alignas(32) uint64_t live2[detail::kColumnWords];
+          alignas(32) uint64_t live2[detail::kColumnWords + 4];
           for (int j = 0; j < Words; ++j) live2[j] = live[j] & ~kill[j];
-          for (int j = Words; j < (Words + 3) / 4 * 4; ++j) live2[j] = 0;
+          for (int j = Words; j < (Words + 4) / 4 * 4; ++j) live2[j] = 0;
           // Dead part, in kind order as narrow() finds it (mems: what it would have read).
           bool dead = false;
           uint64_t read = 0;
@@ -1030,9 +1033,12 @@ class Search {
             uint32_t r = cnt[k2];
             if (k2 == k) r -= below_floor;
             read += r;
-            uint32_t c2 = 0;
-            for (int j = u.kind_words[k2][0], end = std::min<int>(Words, u.kind_words[k2][1]);
-                 j < end; ++j) {
+            // Two words without a test (a kind's entries rarely span more; the second may be
+            // the zero one past the end), then any others.
+            const int j0 = u.kind_words[k2][0];
+            uint32_t c2 = std::popcount(live2[j0] & u.kind[k2][j0]) +
+                          std::popcount(live2[j0 + 1] & u.kind[k2][j0 + 1]);
+            for (int j = j0 + 2, end = std::min<int>(Words, u.kind_words[k2][1]); j < end; ++j) {
               c2 += std::popcount(live2[j] & u.kind[k2][j]);
             }
             next_cnt[k2] = c2;
