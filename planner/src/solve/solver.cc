@@ -954,10 +954,13 @@ class Search {
       cell = std::countr_zero(empty);
     } else {
       const int cap = options_.exact_counts_to_16 ? detail::kCountCap : detail::kCountCap / 2;
-      int best = cap + 1;
-      for (uint64_t e = empty; e; e &= e - 1) {
+      // The lowest empty cubicle first, its count capped; then a later one wins only with
+      // fewer (so below the cap: no cap needed, and ties keep the lowest).
+      cell = std::countr_zero(empty);
+      int best = std::min(cap, count_and<Words>(u.col[cell], live));
+      for (uint64_t e = best <= least ? 0 : empty & (empty - 1); e; e &= e - 1) {
         const int x = std::countr_zero(e);
-        const int v = std::min(cap, count_and<Words>(u.col[x], live));
+        const int v = count_and<Words>(u.col[x], live);
         if (v < best) {
           best = v;
           cell = x;
