@@ -1073,7 +1073,16 @@ class Search {
           }
           if (!dead && (!options_.check_walled_off_regions || regions_fillable(w, next))) {
             w.stack[depth] = static_cast<int>(id);
-            columns_node<Words>(w, depth + 1, next.w[0], live2, next_kinds);
+            // The child's set may have emptied its last words: a narrower search below.
+            int used = Words;
+            while (used > 1 && live2[used - 1] == 0) --used;
+            if (Words > 4 && used <= 4) {
+              columns_node<4>(w, depth + 1, next.w[0], live2, next_kinds);
+            } else if (Words > 8 && used <= 8) {
+              columns_node<8>(w, depth + 1, next.w[0], live2, next_kinds);
+            } else {
+              columns_node<Words>(w, depth + 1, next.w[0], live2, next_kinds);
+            }
           }
         }
         w.floor[k] = saved_floor;
