@@ -57,6 +57,7 @@ nlohmann::json stats_json(const SolveStats& st) {
           {"dead_cells", st.dead_cells},
           {"dead_parts", st.dead_parts},
           {"sealed_pockets", st.sealed_pockets},
+          {"column_subtrees", st.column_subtrees},
           {"part_branches", st.part_branches},
           {"tasks", st.tasks},
           {"simd", st.simd_used},
