@@ -25,7 +25,7 @@ if [ "$#" -eq 0 ]; then
 fi
 t0=$(date +%s)
 printf '%s\n' "$@" | xargs -P"${TIDY_JOBS:-2}" -n4 "$tidy" -p "$build" --quiet 2>&1 \
-  | grep -v -e '^[0-9]* warnings generated' -e '^Suppressed' -e 'Use -header-filter' \
+  | grep --line-buffered -v -e '^[0-9]* warnings generated' -e '^Suppressed' -e 'Use -header-filter' \
            -e 'NOLINT' -e '^$' | tee "$log" || true
 echo "tidy: $# files in $(( $(date +%s) - t0 )) s"
 ! grep -q -e 'error:' -e 'warning:' "$log"
