@@ -91,10 +91,11 @@ TEST(Hostile, ProtocolAbuseIsAnsweredNotDropped) {
   for (int i = 0; i < 1500; ++i) many += "X-" + std::to_string(i) + ": y\r\n";
   EXPECT_EQ(raw_status(raw_exchange(s.port, many + "\r\n")), 431);
   EXPECT_EQ(raw_status(raw_exchange(s.port, post_raw("{}", "application/xml"))), 415);
-  EXPECT_EQ(raw_status(raw_exchange(s.port,
-                                    "GET /v1/jobs/..%2f..%2fetc%2fpasswd HTTP/1.1\r\nHost: localhost\r\n"
-                                    "Connection: close\r\n\r\n")),
-            404);
+  EXPECT_EQ(
+      raw_status(raw_exchange(s.port,
+                              "GET /v1/jobs/..%2f..%2fetc%2fpasswd HTTP/1.1\r\nHost: localhost\r\n"
+                              "Connection: close\r\n\r\n")),
+      404);
   EXPECT_EQ(raw_status(raw_exchange(s.port,
                                     "GET /../../../etc/passwd HTTP/1.1\r\nHost: localhost\r\n"
                                     "Connection: close\r\n\r\n")),
@@ -112,11 +113,11 @@ TEST(Hostile, ProtocolAbuseIsAnsweredNotDropped) {
                                     "Connection: close\r\n\r\n")),
             404);
   // Two pipelined requests in one write: both answered, in order.
-  const std::string two =
-      raw_exchange(s.port,
-                   "GET /healthz HTTP/1.1\r\nHost: localhost\r\n\r\nGET /v1/nothing HTTP/1.1\r\nHost: localhost\r\n"
-                   "Connection: close\r\n\r\n",
-                   5, true);
+  const std::string two = raw_exchange(s.port,
+                                       "GET /healthz HTTP/1.1\r\nHost: localhost\r\n\r\nGET "
+                                       "/v1/nothing HTTP/1.1\r\nHost: localhost\r\n"
+                                       "Connection: close\r\n\r\n",
+                                       5, true);
   EXPECT_EQ(raw_status(two), 200);
   EXPECT_NE(two.find("HTTP/1.1 404"), std::string::npos) << two;
   EXPECT_EQ(http(s.port, "GET", "/healthz").status, 200);

@@ -64,7 +64,7 @@ TEST(HttpConventions, PlansAndProgramsAreImmutableWithETagAndContentDigest) {
   ASSERT_EQ(job["state"], "succeeded");
   const std::string id = job["plans"][0];
   for (const std::string& target : {"/v1/plans/" + id, "/v1/plans/" + id + "/val2",
-                                   "/v1/plans/" + id + "/val2?format=module"}) {
+                                    "/v1/plans/" + id + "/val2?format=module"}) {
     const auto r = http(s.port, "GET", target, "", {{"Origin", "http://localhost:5173"}});
     ASSERT_EQ(r.status, 200) << target;
     const std::string hex = api::sha256_hex(r.body);

@@ -120,7 +120,7 @@ TEST_F(ShapePlans, FiltersNarrowTheListToOneCell) {
   EXPECT_TRUE(list(port_, hash_, "&cubit_mm=31")["plans"].empty());
   const json first_30 = list(port_, hash_, "&cubit_mm=30")["plans"][0]["planned_for"];
   for (const std::string& q : {"&settings_hash=" + first_30["settings_hash"].get<std::string>(),
-                              "&robot_hash=" + first_30["robot_hash"].get<std::string>()})
+                               "&robot_hash=" + first_30["robot_hash"].get<std::string>()})
     EXPECT_EQ(ids_of(list(port_, hash_, q)), plans_30.get<std::vector<std::string>>()) << q;
   EXPECT_EQ(list(port_, hash_, "&puzzle=soma")["plans"].size(), plans_25.size() + plans_30.size());
   EXPECT_TRUE(list(port_, hash_, "&puzzle=none")["plans"].empty());

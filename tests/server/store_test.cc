@@ -185,7 +185,8 @@ TEST(Store, PlansAndSolutionsPageByCursor) {
     plan.plan_json = "{}";
     plan.created_at = 1;
     plans.push_back(plan);
-    sols.push_back({0, "h", "j1", std::string("p") + std::to_string(i), std::string("k") + std::to_string(i % 3), "{}"});
+    sols.push_back({0, "h", "j1", std::string("p") + std::to_string(i),
+                    std::string("k") + std::to_string(i % 3), "{}"});
   }
   s->submit(j, 0, plans, sols);
   auto page1 = s->plans_of_shape("h", 0, 2);
