@@ -3,6 +3,18 @@
 import fs from 'node:fs';
 import path from 'node:path';
 
+// A job that keeps its worker busy for minutes: the 4x4x4 box filled with 16 identical
+// L-tetracubes, complete search (millions of solutions; it publishes a plan within seconds and
+// runs on to its deadline). The Bedlam cube served here until its complete search came down to
+// seconds (issue 13): then a test's "running" job could end before the test cancelled it.
+export const SLOW_JOB = (() => {
+  const cells = [];
+  for (let x = 0; x < 4; x++) for (let y = 0; y < 4; y++) for (let z = 0; z < 4; z++) cells.push([x, y, z]);
+  const parts = {};
+  for (let i = 1; i <= 16; i++) parts[`ell${i}`] = [[0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0]];
+  return {shape: {cells}, name: 'slow box of ells', parts: {parts}, options: {boredom: false}};
+})();
+
 export function assert(cond, msg) {
   if (!cond) throw new Error(`assertion failed: ${msg}`);
 }

@@ -6,6 +6,7 @@ import path from 'node:path';
 import http from 'node:http';
 import {decodePng, colourCensus, diffShare} from './png.mjs';
 import {partColors, PALETTE} from '../../clients/dashboard/src/colors.js';
+import {SLOW_JOB} from './checks.mjs';
 
 function assert(cond, msg) {
   if (!cond) throw new Error(`assertion failed: ${msg}`);
@@ -134,7 +135,7 @@ async function waitState(daemon, id, states, ms = 30000) {
 
 // A job slow enough to queue another behind it: the 64-cubie Bedlam cube with complete search
 // (it plans for tens of seconds; the test cancels it).
-const SLOW = {figure: 'bedlam', options: {boredom: false}};
+const SLOW = SLOW_JOB;
 
 export const tests = [
   {

@@ -8,7 +8,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import {execFileSync} from 'node:child_process';
-import {assert, until} from './checks.mjs';
+import {assert, until, SLOW_JOB} from './checks.mjs';
 import {decodePng, diffShare} from './png.mjs';
 import {planCost} from '../../clients/dashboard/src/job_progress.js';
 
@@ -210,7 +210,7 @@ export const tests = [
       });
 
       // A running job: its bar follows progress.work_fraction, or says unknown when there is none.
-      const slow = await submit(daemon, {figure: 'bedlam', name: 'bedlam, complete search', options: {boredom: false}});
+      const slow = await submit(daemon, SLOW_JOB);
       await waitState(daemon, slow, ['running'], 30000);
       await open(env, slow, '[data-testid=work-progress]');
       // The page polls the API: each time, it must come to agree with a fresh read within a few

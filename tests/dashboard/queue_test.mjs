@@ -4,13 +4,13 @@
 // page's accessibility and narrow layout with all of it on screen. Every figure the page shows
 // is read back through the API.
 import path from 'node:path';
-import {assert, equal, until, waitState, setText, axeSerious, sideOverflow} from './checks.mjs';
+import {assert, equal, until, waitState, setText, axeSerious, sideOverflow, SLOW_JOB} from './checks.mjs';
 import {cellsToLayers} from '../../clients/dashboard/src/cells_text.js';
 import {parseLayers} from '../../clients/dashboard/src/shape_text.js';
 
 // Bedlam over a complete search: tens of seconds on the one worker, so what comes after waits
 // in the queue. Each case that starts it cancels it.
-const SLOW = {figure: 'bedlam', options: {boredom: false}};
+const SLOW = SLOW_JOB;
 const FINISHED = ['succeeded', 'no_plan', 'bored', 'failed', 'cancelled'];
 
 const key = (cells) => cells.map((c) => c.join(',')).sort().join(' ');
@@ -76,7 +76,7 @@ export const tests = [
       const w = (await daemon.api('GET', '/v1/workers')).json;
       equal(w.workers[0].job && w.workers[0].job.id, shared.slow, 'GET /v1/workers agrees');
       equal(await slot.getAttribute('data-slot'), '0', 'on worker 0, the only one');
-      assert(/bedlam/.test(await slot.textContent()), 'the job named');
+      assert(/slow box of ells/.test(await slot.textContent()), 'the job named');
       assert(/since \d\d:\d\d:\d\d/.test(await slot.textContent()), `since when (${await slot.textContent()})`);
       await page.screenshot({path: path.join(env.out, 'workers-busy.png')});
     },

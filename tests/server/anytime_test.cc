@@ -169,13 +169,13 @@ TEST(Anytime, BestProvenIsFalseWhileRunningAndTrueWhenTheSearchEnds) {
 }
 
 // The whole Bedlam job with default options ends succeeded with its best plan proven, well
-// inside the default deadline (600 s). Minutes of wall time (370 s on a loaded 2-core machine),
-// and whether it ends inside the deadline depends on the machine: a timed test, so it runs only
-// by hand (SOMAPLAN_BEDLAM_JOB=1), not in CI; bench/assembly_bench.cc's BM_PlanSearch_Bedlam
-// measures the same search.
+// inside the default deadline (600 s): about 30 s on two busy cores (issue 13; it was 370 s).
+// A slow case (SOMAPLAN_SLOW_TESTS=1, as CI runs them; labels slow and long_plans, a 660 s
+// case timeout, both cores: long_plans_labels.cmake); bench/assembly_bench.cc's
+// BM_PlanSearch_Bedlam measures the same search.
 TEST(Anytime, BedlamJobEndsSucceededWithItsBestProven) {
-  if (std::getenv("SOMAPLAN_BEDLAM_JOB") == nullptr)
-    GTEST_SKIP() << "set SOMAPLAN_BEDLAM_JOB=1 (minutes of wall time)";
+  if (std::getenv("SOMAPLAN_SLOW_TESTS") == nullptr)
+    GTEST_SKIP() << "set SOMAPLAN_SLOW_TESTS=1 (about half a minute of both cores)";
   TempDir dir;
   Daemon d(dir.file("data"), {"--workers", "1"});
   ASSERT_NE(d.port, 0);

@@ -87,11 +87,8 @@ TEST(Daemon, SigtermDrainsExitsZeroAndRequeuedJobsFinishAfterRestart) {
   {
     Daemon d(data, {"--workers", "1", "--grace", "0.5"});
     ASSERT_NE(d.port, 0) << read_file(d.log);
-    // A long job first (complete search of the Bedlam cube for 16 plans: many seconds), then
-    // short ones queued behind it.
-    auto longjob =
-        post_json(d.port, "/v1/jobs",
-                  {{"figure", "bedlam"}, {"options", {{"boredom", false}, {"best_k", 16}}}});
+    // A long job first (support.h's slow_job: minutes), then short ones queued behind it.
+    auto longjob = post_json(d.port, "/v1/jobs", slow_job());
     ASSERT_EQ(longjob.status, 202) << longjob.body;
     const std::string long_id = longjob.body_json()["id"];
     for (int i = 0; i < 3; ++i) {
@@ -122,8 +119,7 @@ TEST(Daemon, SigtermDrainsExitsZeroAndRequeuedJobsFinishAfterRestart) {
     http(again.port, "DELETE", "/v1/jobs/" + j["id"].get<std::string>());
   // The body in a variable: a range-for over a member of a temporary reads freed memory (ASan).
   const auto queued = http(again.port, "GET", "/v1/jobs?state=queued").body_json()["jobs"];
-  for (const auto& j : queued)
-    http(again.port, "DELETE", "/v1/jobs/" + j["id"].get<std::string>());
+  for (const auto& j : queued) http(again.port, "DELETE", "/v1/jobs/" + j["id"].get<std::string>());
   EXPECT_EQ(again.terminate_and_wait(15), 0);
 }
 
@@ -132,9 +128,7 @@ TEST(Daemon, NewJobsDuringTheDrainGet503) {
   const std::string data = dir.file("data");
   Daemon d(data, {"--workers", "1", "--grace", "3"});
   ASSERT_NE(d.port, 0);
-  auto longjob =
-      post_json(d.port, "/v1/jobs",
-                {{"figure", "bedlam"}, {"options", {{"boredom", false}, {"best_k", 16}}}});
+  auto longjob = post_json(d.port, "/v1/jobs", slow_job());
   ASSERT_EQ(longjob.status, 202);
   const std::string id = longjob.body_json()["id"];
   ASSERT_TRUE(wait_until(

@@ -74,10 +74,6 @@ json cube_job(int i) {
   return {{"figure", "cube"}, {"robot", {{"cubit_mm", 20.0 + 0.5 * i}}}};
 }
 
-json long_job() {  // the complete Bedlam search for 16 plans: many seconds
-  return {{"figure", "bedlam"}, {"options", {{"boredom", false}, {"best_k", 16}}}};
-}
-
 // A database with one finished job in it, made by the daemon and closed cleanly (the WAL is
 // checkpointed into the file). Returns the job's id.
 std::string make_database(const std::string& data_dir, const std::vector<std::string>& args = {}) {
@@ -236,7 +232,7 @@ TEST(DataDirLock, SecondDaemonExitsAtOnceNamingTheHolderAndTouchesNothing) {
   const std::string data = dir.file("data");
   Daemon a(data, {"--workers", "1"});
   ASSERT_NE(a.port, 0) << slurp(a.log);
-  auto r = post_json(a.port, "/v1/jobs", long_job());
+  auto r = post_json(a.port, "/v1/jobs", slow_job());
   ASSERT_EQ(r.status, 202);
   const std::string id = r.body_json()["id"];
   ASSERT_TRUE(wait_until(
@@ -261,7 +257,7 @@ TEST(DataDirLock, RecoveryLeavesTheLeaseOfALiveOwnerOnTheSameDatabase) {
   const std::string data = dir.file("data");
   Daemon a(data, {"--workers", "1"});
   ASSERT_NE(a.port, 0) << slurp(a.log);
-  auto r = post_json(a.port, "/v1/jobs", long_job());
+  auto r = post_json(a.port, "/v1/jobs", slow_job());
   const std::string id = r.body_json()["id"];
   ASSERT_TRUE(wait_until(
       [&] { return http(a.port, "GET", "/v1/jobs/" + id).body_json()["state"] == "running"; }, 10));
@@ -436,7 +432,7 @@ TEST(AttemptsCap, AJobKilledWithItsDaemonThreeTimesEndsFailed) {
   {
     Daemon d(data, {"--workers", "1"});
     ASSERT_NE(d.port, 0);
-    id = post_json(d.port, "/v1/jobs", long_job()).body_json()["id"];
+    id = post_json(d.port, "/v1/jobs", slow_job()).body_json()["id"];
     ASSERT_TRUE(wait_until(
         [&] { return http(d.port, "GET", "/v1/jobs/" + id).body_json()["state"] == "running"; },
         10));
@@ -459,7 +455,7 @@ TEST(AttemptsCap, TheCapIsASetting) {
   {
     Daemon d(data, {"--workers", "1", "--max-attempts", "1"});
     ASSERT_NE(d.port, 0) << slurp(d.log);
-    id = post_json(d.port, "/v1/jobs", long_job()).body_json()["id"];
+    id = post_json(d.port, "/v1/jobs", slow_job()).body_json()["id"];
     ASSERT_TRUE(wait_until(
         [&] { return http(d.port, "GET", "/v1/jobs/" + id).body_json()["state"] == "running"; },
         10));

@@ -287,8 +287,8 @@ TEST(Http, RunningJobIsCancelledThroughThePlannersControl) {
   TestServer::Options o;
   o.workers = 1;
   TestServer s(o);
-  // The Bedlam cube (4x4x4, 13 parts), complete search for 16 plans: many seconds of work.
-  json body = {{"figure", "bedlam"}, {"options", {{"boredom", false}, {"best_k", 16}}}};
+  // Minutes of work (support.h's slow_job).
+  json body = slow_job();
   auto sub = post_json(s.port, "/v1/jobs", body);
   ASSERT_EQ(sub.status, 202) << sub.body;
   const std::string id = sub.body_json()["id"];

@@ -50,10 +50,6 @@ json bedlam_job(int dx, int max_solutions) {
           {"parts", "bedlam"},
           {"options", {{"boredom", false}, {"best_k", 4}, {"max_solutions", max_solutions}}}};
 }
-// Occupies a worker for a long while (cancelled at the end of a test).
-json long_bedlam_job() {
-  return {{"figure", "bedlam"}, {"options", {{"boredom", false}, {"best_k", 16}}}};
-}
 
 // POST /v1/jobs from a given local address (127.0.0.0/8 is all loopback): another client.
 HttpResult post_from(const std::string& local, uint16_t port, const json& body) {
@@ -228,7 +224,7 @@ TEST(Load, CachedAnswersCountAgainstTheQueueLimit) {
   Daemon d(dir.file("data"), {"--workers", "1", "--max-queued", "2"});
   ASSERT_NE(d.port, 0) << read_file(d.log);
   submit_and_wait(d.port, {{"figure", "cube"}});
-  auto busy = post_json(d.port, "/v1/jobs", long_bedlam_job());
+  auto busy = post_json(d.port, "/v1/jobs", slow_job());
   ASSERT_EQ(busy.status, 202) << busy.body;
   const std::string bedlam = busy.body_json()["id"];
   wait_running(d.port, bedlam);
@@ -315,7 +311,7 @@ TEST(Load, FinishedJobsArePrunedByAgeNeverALiveOne) {
   Daemon d(dir.file("data"), {"--workers", "1", "--retain-age", "1", "--prune-interval", "0.2"});
   ASSERT_NE(d.port, 0) << read_file(d.log);
   const std::string old = submit_and_wait(d.port, distinct_cube_job(0));
-  auto busy = post_json(d.port, "/v1/jobs", long_bedlam_job());
+  auto busy = post_json(d.port, "/v1/jobs", slow_job());
   ASSERT_EQ(busy.status, 202) << busy.body;
   const std::string bedlam = busy.body_json()["id"];
   auto queued = post_json(d.port, "/v1/jobs", distinct_cube_job(1));
@@ -335,7 +331,7 @@ TEST(Load, OneClientCannotTakeEveryQueueSlot) {
   // Four slots; each client may hold half of them (the default share).
   Daemon d(dir.file("data"), {"--workers", "1", "--max-queued", "4"});
   ASSERT_NE(d.port, 0) << read_file(d.log);
-  auto busy = post_json(d.port, "/v1/jobs", long_bedlam_job());
+  auto busy = post_json(d.port, "/v1/jobs", slow_job());
   ASSERT_EQ(busy.status, 202) << busy.body;
   const std::string bedlam = busy.body_json()["id"];
   wait_running(d.port, bedlam);

@@ -39,3 +39,10 @@ foreach(test
     set_tests_properties(${test} PROPERTIES LABELS long_plans)  # server_tests set no other label
   endif()
 endforeach()
+# The whole Bedlam job (anytime_test.cc): slow as well (the quick loop skips it), and its own
+# timeout, since the job may take up to its 600 s deadline on a slow machine; both cores (it plans on two).
+list(FIND server_tests_TESTS Anytime.BedlamJobEndsSucceededWithItsBestProven found)
+if(NOT found EQUAL -1)
+  set_tests_properties(Anytime.BedlamJobEndsSucceededWithItsBestProven PROPERTIES
+                       LABELS "long_plans;slow" TIMEOUT 660 PROCESSORS 2)
+endif()

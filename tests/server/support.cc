@@ -158,6 +158,20 @@ json cube_cells(int dx, int dy) {
   return cells;
 }
 
+json slow_job() {
+  json cells = json::array();
+  for (int z = 0; z < 4; ++z)
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < 4; ++x) cells.push_back({x, y, z});
+  json parts = json::object();
+  for (int i = 1; i <= 16; ++i)
+    parts["ell" + std::to_string(i)] = json::array({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}});
+  return {{"shape", {{"cells", cells}}},
+          {"name", "slow box of ells"},
+          {"parts", {{"parts", parts}}},
+          {"options", {{"boredom", false}}}};
+}
+
 json turned_cells(const json& cells, int quarter_turns, int dx, int dy) {
   json out = json::array();
   for (const auto& c : cells) {

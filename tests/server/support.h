@@ -65,6 +65,12 @@ bool wait_until(const std::function<bool()>& pred, double timeout_s);
 
 // The cube (27 cells, 3x3x3) at an offset, as request cells.
 json cube_cells(int dx = 0, int dy = 0);
+// A job that keeps a worker busy for minutes, for cases that need one running or one queued
+// behind it: the 4x4x4 box filled with 16 identical L-tetracubes, complete search (millions of
+// solutions; a first plan within seconds, then on to the deadline). The Bedlam cube's complete
+// search served here until it came down to seconds (issue 13). tests/dashboard's SLOW_JOB is
+// the same job.
+json slow_job();
 // A 3x3x3-volume shape that is not symmetric under vertical turns: the cube's cells
 // (turned quarter_turns about +z, moved by dx, dy) -- used for moved-copy tests where the
 // original must be recognisable.
