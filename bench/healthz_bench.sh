@@ -8,7 +8,7 @@
 #   baseline  /healthz alone;
 #   flood     while a second wrk (2 threads, 50 connections) re-posts the solved cube
 #             (identical POST /v1/jobs: every one answered "existing");
-#   bedlam    while two Bedlam jobs (complete search) keep both workers busy.
+#   bedlam    while two long complete searches keep both workers busy (the row keeps its name).
 # Prints each p99 (and p50) and its ratio to the baseline, the flood's requests/s, and PASS/FAIL
 # against the target (p99 under 10 ms). Figures vary with the machine's load: quote medians of
 # runs, and compare builds by interleaving their runs.
@@ -51,8 +51,18 @@ FLOOD=
 FLOOD_RPS=$(awk '/Requests\/sec/ {print $2}' "$WORK/flood_wrk.txt")
 FLOOD_NON2XX=$(awk '/Non-2xx/ {print $5}' "$WORK/flood_wrk.txt")
 
-B1=$(post '{"figure": "bedlam", "options": {"boredom": false, "best_k": 16}}' | json_field "['id']")
-B2=$(post '{"figure": "bedlam", "options": {"boredom": false, "best_k": 15}}' | json_field "['id']")
+# Two jobs of minutes (the 4x4x4 box of 16 L-tetracubes, complete search; tests/server's
+# slow_job): Bedlam's complete search, used here before, now ends within the measurement.
+slow_job() {
+  python3 -c 'import json, sys
+cells = [[x, y, z] for x in range(4) for y in range(4) for z in range(4)]
+ell = [[0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0]]
+print(json.dumps({"shape": {"cells": cells}, "name": "slow box of ells",
+                  "parts": {"parts": {"ell%d" % i: ell for i in range(1, 17)}},
+                  "options": {"boredom": False, "best_k": int(sys.argv[1])}}))' "$1"
+}
+B1=$(post "$(slow_job 16)" | json_field "['id']")
+B2=$(post "$(slow_job 15)" | json_field "['id']")
 for _ in $(seq 100); do
   [ "$(state_of "$B1")" = running ] && [ "$(state_of "$B2")" = running ] && break
   sleep 0.1
@@ -69,7 +79,7 @@ for row in "baseline:$BASELINE" "flood:$FLOODED" "bedlam:$BEDLAM"; do
   case $label in
     baseline) what="alone" ;;
     flood) what="identical-POST flood (wrk -t2 -c50)" ;;
-    bedlam) what="two Bedlam jobs running ($STILL)" ;;
+    bedlam) what="two long jobs running ($STILL)" ;;
   esac
   printf "%-44s %10s %10s %10s\n" "$what" "$v" \
     "$(awk -v a="$v" -v b="$BASELINE" 'BEGIN { printf "%.2f", (b > 0) ? a / b : 0 }')" "$(p50 "$label")"
