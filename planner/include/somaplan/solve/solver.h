@@ -83,10 +83,11 @@ struct SolverOptions {
   // The live-list narrowing with AVX2 where the CPU has it (checked at run time); the scalar
   // path gives the same lists, so every count is the same.
   bool simd = true;
-  // With simd, on one-word boards: a node whose live list has at most 256 placements searches
-  // its subtree on the list's bit columns (per cubicle, the set of entries covering it,
-  // transposed once): each descendant's list is a 256-bit subset, narrowed by AND-NOT of the
-  // columns of the placement's cubicles, and cover counts are popcounts. The same tree, node
+  // With simd, on one-word boards (x86-64 with AVX2, POPCNT and BMI1): a node whose live list
+  // has at most 768 placements searches its subtree on the list's bit columns (per cubicle, the
+  // set of entries covering it, transposed once): each descendant's list is a 768-bit subset,
+  // narrowed by AND-NOT of the columns of the placement's cubicles, and cover counts are
+  // popcounts. The same tree, node
   // for node, with the same counts (mems included) as the lists it replaces.
   bool bit_columns = true;
 
