@@ -2,7 +2,7 @@
 # The test command: installs what is missing, builds once (warnings are errors), runs every test
 # in parallel; then the store, engine, server and end-to-end suites again under the sanitizer
 # presets named by SOMAPLAN_SANITIZERS, in trees that build only those suites (CMakePresets.json).
-# Default "asan tsan" (ASan+UBSan, then ThreadSanitizer: about 6 and 18 minutes on two cores);
+# Default "asan tsan" (ASan+UBSan, then ThreadSanitizer: about 12 and 7 minutes cold on two cores);
 # "asan" alone skips the slower TSan; "0" skips both (the quick loop: `ctest --test-dir build -LE slow`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
