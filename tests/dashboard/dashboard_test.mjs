@@ -135,7 +135,6 @@ async function waitState(daemon, id, states, ms = 30000) {
 
 // A job slow enough to queue another behind it: the 64-cubie Bedlam cube with complete search
 // (it plans for tens of seconds; the test cancels it).
-const SLOW = SLOW_JOB;
 
 export const tests = [
   {
@@ -594,7 +593,7 @@ export const tests = [
     async run(env) {
       const {page, daemon} = env;
       // One worker: the slow job runs, the next one waits in the queue.
-      const slow = await daemon.api('POST', '/v1/jobs', SLOW);
+      const slow = await daemon.api('POST', '/v1/jobs', SLOW_JOB);
       equal(slow.status, 202, `slow job accepted (${slow.text})`);
       const queued = await daemon.api('POST', '/v1/jobs', {figure: 'cube', options: {best_k: 3}});
       equal(queued.status, 202, `second job accepted (${queued.text})`);

@@ -10,7 +10,6 @@ import {parseLayers} from '../../clients/dashboard/src/shape_text.js';
 
 // Bedlam over a complete search: tens of seconds on the one worker, so what comes after waits
 // in the queue. Each case that starts it cancels it.
-const SLOW = SLOW_JOB;
 const FINISHED = ['succeeded', 'no_plan', 'bored', 'failed', 'cancelled'];
 
 const key = (cells) => cells.map((c) => c.join(',')).sort().join(' ');
@@ -24,7 +23,7 @@ async function home(env) {
 }
 
 async function startSlow(env) {
-  const r = await env.daemon.api('POST', '/v1/jobs', SLOW);
+  const r = await env.daemon.api('POST', '/v1/jobs', SLOW_JOB);
   assert(r.status === 202 || r.status === 200, `slow job accepted (${r.text})`);
   await waitState(env.daemon, r.json.id, ['running']);
   return r.json.id;
